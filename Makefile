@@ -8,7 +8,7 @@ WS := ros2_ws
 REQ_STAMP := $(VENV)/.requirements-installed
 BUILD_STAMP := $(WS)/install/.colcon-built
 PACKAGE_FILES := $(wildcard src/*/package.xml src/*/setup.py src/*/setup.cfg)
-PYTEST_ARGS ?= -n 2
+PYTEST_ARGS ?= -n 2 --dist loadscope --durations=25
 
 .PHONY: setup demo test check lint bench clean
 

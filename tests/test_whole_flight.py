@@ -37,16 +37,15 @@ def fly(tmp_path_factory, name, *args):
 
 
 @pytest.fixture(scope="module")
-def demo(tmp_path_factory):
-    r, s = fly(tmp_path_factory, "demo")
-    assert r.returncode == 0, r.stdout + r.stderr
-    return s
+def demo(flown):
+    """The demo as ``make demo`` flies it (shared with every test that flies it: conftest's ``flown``)."""
+    return flown().check().summary
 
 
 @pytest.fixture(scope="module")
-def second_failure(tmp_path_factory):
-    return fly(tmp_path_factory, "second-failure", "--fault", "fcc_c:hardover@600s:axis=pitch",
-               "--fault", "fcc_l:silent@700s")
+def second_failure(flown):
+    f = flown("--fault", "fcc_c:hardover@600s:axis=pitch", "--fault", "fcc_l:silent@700s")
+    return f, f.summary
 
 
 def test_the_fccs_fly_the_demo_from_take_off_to_the_stop(demo):

@@ -203,6 +203,12 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Run the benchmarks; print figures; write bench-results.json.")
     bench.add_argument("--output", default="bench-results.json", help="where to write the figures")
     bench.add_argument("--quick", action="store_true", help="smaller workloads (for a smoke test)")
+    bench.add_argument("--profile", metavar="DIR", nargs="?", const="bench-profile",
+                       help="instead of the figures: profile the demo flight (fast time, fast time with the "
+                            "recorder, the ROS graph in one process) and print the time per layer; keeps the "
+                            "cProfile files in DIR (default bench-profile)")
+    bench.add_argument("--profile-seconds", type=_duration, default=300.0, metavar="TIME",
+                       help="simulated seconds per profiled run (default 300)")
     return p
 
 
@@ -278,6 +284,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "bench":
             from .bench import run_bench
 
+            if args.profile:
+                from .profiling import run_profile
+
+                return run_profile(args.profile, args.profile_seconds)
             return run_bench(args.output, quick=args.quick)
     except KeyboardInterrupt:
         return 130

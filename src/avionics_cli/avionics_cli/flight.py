@@ -504,7 +504,9 @@ def _single_process(wiring, units, params, params_file, status, fault_log):
     try:
         nodes = [importlib.import_module(f"{u.equipment.package}.node").make_node(u.name) for u in units]
         plant_node = nodes[[u.name for u in units].index(wiring.plant.name)]
-        spin([monitor.node, *nodes], until=lambda: plant_node.done)
+        from .profiling import profiled
+
+        profiled(lambda: spin([monitor.node, *nodes], until=lambda: plant_node.done))
     finally:
         for n in nodes:
             n.destroy_node()

@@ -273,7 +273,13 @@ def _scalar(value) -> str:
         return str(value)
     if isinstance(value, float):
         return repr(value)
-    text = str(value)
+    return _string_scalar(str(value))
+
+
+@functools.lru_cache(maxsize=4096)
+def _string_scalar(text: str) -> str:
+    """A string as a YAML scalar (cached: the bag's metadata, rewritten with every chunk,
+    repeats the same topic and type names)."""
     # plain when yaml-cpp and PyYAML both read it back as this same string
     if _PLAIN.fullmatch(text) and not text.endswith(":") and ": " not in text:
         try:
