@@ -2,7 +2,10 @@
 estimates the IRS position error, and the actual navigation performance (ANP).
 
 The thesis (2.5.2.6) names the three radio methods of the 747-400 FMC: DME/DME, VOR/DME and
-VOR/VOR. Here they are tried in that order of preference every step.
+VOR/VOR. Here they are tried in that order of preference at every navigation update: the
+filter and the radio updating run at about 5 Hz (``NAV_UPDATE_PERIOD_S``: every third 60 ms
+FMC step), as a real FMC navigates; between updates the position is the IRS mix corrected by
+the last error estimate, so that steering still sees a new position every step.
 
 IRS mixing
 ----------
@@ -36,7 +39,7 @@ Measurements (scalar, sequential updates; the innovation is gated at 5 sigma):
 The Jacobians are taken numerically (100 m steps north and east), so the geometry is exact
 at any range and latitude. A measurement is used once: a station's reading is taken only
 when its value has changed since the last one used, or after its transmit interval (the DME
-transmits every 100 ms, the VOR every 80 ms, the FMC steps every 60 ms; a bearing flown
+transmits every 100 ms, the VOR every 80 ms, the FMC updates every 180 ms; a bearing flown
 along a radial does not change). When a geometrically usable pair is rejected for 30 s running, the
 filter reopens its position uncertainty (``SIGMA_REINIT``): the IRS position is wrong by more
 than the filter believed.
@@ -95,6 +98,7 @@ REJECT_REINIT_S = 30.0
 SAME_STATION_M = 1000.0
 DME_CHANNELS = 4
 REUSE_AFTER_S = {"DME": 0.1, "VOR": 0.16}   # an unchanged value counts again after its interval
+NAV_UPDATE_PERIOD_S = 0.2        # filter and radio updating at about 5 Hz (every third 60 ms step)
 
 NAV_IRS, NAV_DME_DME, NAV_VOR_DME, NAV_VOR_VOR = 0, 1, 2, 3
 NAV_SOURCE_NAMES = {NAV_IRS: "IRS", NAV_DME_DME: "DME/DME", NAV_VOR_DME: "VOR/DME", NAV_VOR_VOR: "VOR/VOR"}
@@ -310,6 +314,7 @@ class Navigator:
         self.updates = 0
         self.rejects = 0
         self.solution = NavSolution()
+        self._since_update_s = math.inf      # time not yet propagated by the filter (inf: never updated)
 
     # -------------------------------------------------------------- IRS
     def _irs(self, inputs) -> tuple[list[IrsFix], object | None]:
@@ -340,7 +345,12 @@ class Navigator:
     def step(self, inputs, dt: float, t: float, altitude_m: float | None) -> NavSolution:
         fixes, port = self._irs(inputs)
         sol = NavSolution(irs=fixes)
-        self.filter.predict(dt)
+        first = self._since_update_s == math.inf
+        self._since_update_s = dt if first else self._since_update_s + dt
+        update = first or self._since_update_s >= NAV_UPDATE_PERIOD_S - 0.5 * dt
+        if update:
+            self.filter.predict(self._since_update_s)
+            self._since_update_s = 0.0
         if not fixes:
             self._mix_sources = None
             self.source = NAV_IRS
@@ -357,7 +367,9 @@ class Navigator:
             self.filter.shift(dn, de)
         self._mix_sources, self._mix_pos = sources, (lat_i, lon_i)
         h = altitude_m if altitude_m is not None else 0.0
-        if self.radio_enabled:
+        if not update:
+            pass              # between updates: the last estimate and the last sources
+        elif self.radio_enabled:
             self._radio_update(inputs, t, lat_i, lon_i, h)
         else:
             self.source = NAV_IRS
