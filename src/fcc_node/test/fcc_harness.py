@@ -33,7 +33,8 @@ from fcc_node.monitor import CHANNELS
 from flight_model.core import make_plant
 from flight_model.dynamics import G
 from flight_model.engines import engine_defaults
-from flight_model.pilot import R_EARTH, ScriptedPilot, _bearing, _distance
+from flight_model.pilot import ScriptedPilot
+from flight_model.pilot_legs import R_EARTH, _bearing, _distance
 from fmc_node.planning import planned_params
 
 DEG = math.pi / 180.0

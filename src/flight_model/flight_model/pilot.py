@@ -2,10 +2,15 @@
 
 Not an avionics unit: it is the crew's hand flying (an idealised pilot) after a take-over
 from the autoflight (``crew.py``; :meth:`ScriptedPilot.take_over` picks up the legs and the
-phase from where the aircraft is), and ``fly_scripted`` flies the plant alone, gate to
-gate, for the performance tests. It reads the plant's ``AircraftState`` and the air around
+phase from where the aircraft is), and ``scripted_flight.fly_scripted`` flies the plant
+alone, gate to gate, for the performance tests. It reads the plant's ``AircraftState`` and the air around
 it and returns ``Controls`` every frame. Its phase is its own technique's state: the
 flight's phases in the record come from the avionics (``phases.py``).
+
+Modules: this one holds the phases and the frame (``controls``, the approach, the roll-out,
+the take-over); ``pilot_legs`` the lateral path and guidance, ``pilot_loops`` the speeds and
+control loops, ``pilot_settings`` the crew's technique, ``scripted_flight`` the test tools
+(``fly_scripted``, the demo's runways from the navigation database).
 
 Profile (phases in ``ScriptedPilot.phase``):
 
@@ -51,120 +56,29 @@ loops on the truth). Every loop is plain Python on floats and deterministic.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 from avionics_bus.units import NM
-from avionics_common import atmosphere as atm
-from avionics_common import geodesy
 from flight_model.dynamics import (
     DEG,
     FT,
     KT,
     AircraftState,
     Controls,
-    Dynamics,
-    G,
     LiftModel,
     Runway,
-    pitch_from_alpha,
     plant_defaults,
 )
 
-__all__ = ["PilotSettings", "settings_for", "ScriptedPilot", "WSSS_02C", "WMKK_32L", "FlightLog",
-           "fly_scripted", "PHASES"]
+from .pilot_legs import R_EARTH, LateralGuidanceMixin, _bearing, _clamp, _distance, _Leg, _wrap
+from .pilot_loops import PilotLoopsMixin
+from .pilot_settings import PilotSettings, settings_for
 
-R_EARTH = geodesy.MEAN_EARTH_RADIUS_M   # the crew's great-circle steering (not the FMC's geodesics)
+__all__ = ["PilotSettings", "settings_for", "ScriptedPilot", "PHASES", "R_EARTH"]
+
 PHASES = ("takeoff", "climb", "cruise", "descent", "approach", "landing", "rollout", "stopped")
 
-# Runways from OpenAP 2.6.2 data/nav/nav.dat (X-Plane 810 format, cycle 2013.10): the
-# centreline is the line through the runway's two localizer antennas (each beyond the far
-# end of the runway it serves), the threshold lies (separation - length) / 2 inside the
-# opposite localizer (the glide-slope antennas then fall 337 m and 300 m past the
-# thresholds, as they should), lengths from the AIPs (Changi 02C/20C 4000 m, KLIA
-# 14R/32L 4056 m), elevations from the glide-slope records (17 ft, 53 ft).
-#   WSSS: ICC (20C LOC) 01.326872 N 103.984183 E, ICE (02C LOC) 01.363978 N 103.999847 E
-#   WMKK: IWR (14R LOC) 02.711572 N 101.719219 E, IWL (32L LOC) 02.745444 N 101.696508 E
-# Geodesic (geographiclib, WGS-84) from the opposite localizer: 02C threshold 229.0 m in at
-# azimuth 023.019 deg; 32L threshold 230.6 m in at azimuth 326.011 deg.
-WSSS_02C = Runway(math.radians(1.328778), math.radians(103.984988), math.radians(23.019), 5.2, 4000.0,
-                  60.0, "WSSS 02C")
-WMKK_32L = Runway(math.radians(2.713301), math.radians(101.718059), math.radians(326.011), 16.2, 4056.0,
-                  60.0, "WMKK 32L")
-
-
-@dataclass(frozen=True)
-class PilotSettings:
-    """The crew's technique on top of the type's procedures (``settings_for``)."""
-
-    takeoff_flap: str
-    landing_flap: str
-    climb_cas_m_s: float
-    climb_mach: float | None          # None: the cruise Mach
-    descent_cas_m_s: float
-    approach_flaps: tuple             # detents selected on the way to landing flap (in order)
-    vr_factor: float = 1.10           # VR / VS1G (take-off flaps)
-    v2_factor: float = 1.18           # V2 / VS1G
-    vref_factor: float = 1.23         # VREF / VS1G (landing flaps)
-    min_manoeuvre_factor: float = 1.30  # flap retraction / minimum speed per detent
-    rotation_rate_rad_s: float = 2.5 * DEG
-    climb_pitch_max_rad: float = 17.5 * DEG
-    acceleration_height_m: float = 3000.0 * FT
-    thrust_reduction_height_m: float = 1500.0 * FT
-    max_bank_rad: float = 25.0 * DEG
-    aim_point_m: float = 250.0        # glide-path aiming point past the threshold
-    glide_path_rad: float = 3.0 * DEG
-    flare_height_m: float = 30.0 * FT
-    flare_lead_s: float = 0.5
-    flare_gain: float = 2.0
-    touchdown_sink_m_s: float = 0.6
-    retard_height_m: float = 20.0 * FT
-    approach_height_m: float = 3000.0 * FT
-    autobrake_decel_m_s2: float = 2.0
-
-
-def settings_for(perf) -> PilotSettings:
-    """The crew's settings: the type's procedures (its data file) with the crew's technique."""
-    p = perf.procedures
-    return PilotSettings(takeoff_flap=p.takeoff_flap, landing_flap=p.landing_flap, climb_cas_m_s=p.climb_cas,
-                         climb_mach=None, descent_cas_m_s=p.descent_cas, approach_flaps=tuple(p.approach_flaps),
-                         vr_factor=p.vr_factor, v2_factor=p.v2_factor, vref_factor=p.vref_factor,
-                         min_manoeuvre_factor=p.min_manoeuvre_factor, climb_pitch_max_rad=p.climb_pitch_max)
-
-
-# ---------------------------------------------------------------------------- great circles
-_bearing = geodesy.bearing_rad
-_distance = geodesy.distance_m
-
-
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-@dataclass
-class _Leg:
-    a: tuple
-    b: tuple
-    length: float
-    course: float        # initial course at a
-    final: bool = False  # the final approach leg (centreline of the arrival runway)
-
-
-def _clamp(x, lo, hi):
-    return lo if x < lo else (hi if x > hi else x)
-
-
-def _along_cross(leg: _Leg, lat: float, lon: float) -> tuple[float, float]:
-    """(along-track distance from the leg's start, cross-track distance, + right), m, on the
-    leg's great circle (mean sphere)."""
-    d13 = _distance(*leg.a, lat, lon) / R_EARTH
-    dbrg = _bearing(*leg.a, lat, lon) - leg.course
-    xtk = math.asin(_clamp(math.sin(d13) * math.sin(dbrg), -1.0, 1.0))
-    along = math.atan2(math.sin(d13) * math.cos(dbrg), math.cos(d13))
-    return along * R_EARTH, xtk * R_EARTH
-
-
 # ---------------------------------------------------------------------------- the pilot
-class ScriptedPilot:
+class ScriptedPilot(LateralGuidanceMixin, PilotLoopsMixin):
     """Flies the truth state from ``departure`` to ``arrival`` (see the module docstring)."""
 
     def __init__(self, perf, departure: Runway, arrival: Runway, cruise_altitude_m: float, cruise_mach: float,
@@ -244,22 +158,6 @@ class ScriptedPilot:
         self._level_s = 0.0
         self._sinking_s = 0.0
 
-    # ------------------------------------------------------------------ the take-over
-    def leg_for_position(self, lat: float, lon: float) -> int:
-        """The leg the aircraft is on: of the legs whose end is still ahead (along-track
-        short of the leg's length, at most 2 nm behind its start), the nearest by cross-track
-        distance; the first leg whose end is ahead when none is that near (great circles)."""
-        best, best_xtk = None, math.inf
-        for i, lg in enumerate(self.legs):
-            along, xtk = _along_cross(lg, lat, lon)
-            if -2.0 * NM <= along < lg.length and abs(xtk) < best_xtk:
-                best, best_xtk = i, abs(xtk)
-        if best is not None:
-            return best
-        for i, lg in enumerate(self.legs):
-            if _along_cross(lg, lat, lon)[0] < lg.length:
-                return i
-        return len(self.legs) - 1
 
     def take_over(self, state: AircraftState, controls: Controls) -> None:
         """The crew takes over from the autoflight (or flies from the start): the legs from
@@ -309,163 +207,12 @@ class ScriptedPilot:
         self.log.append((state.t_s, "take-over"))
         self._set_phase(phase, state)
 
-    # ------------------------------------------------------------------ speeds
-    def vs1g(self, mass_kg: float, flap: int) -> float:
-        return self.perf.stall_speed_cas(mass_kg, self.perf.configuration(flap))
-
-    def takeoff_speeds(self, mass_kg: float) -> tuple[float, float]:
-        """(VR, V2), CAS m/s."""
-        vs = self.vs1g(mass_kg, self.to_flap)
-        return self.settings.vr_factor * vs, self.settings.v2_factor * vs
-
-    def vref(self, mass_kg: float) -> float:
-        return self.settings.vref_factor * self.vs1g(mass_kg, self.land_flap)
-
-    def _min_speed(self, mass, flap):
-        return self.settings.min_manoeuvre_factor * self.vs1g(mass, flap)
-
-    # ------------------------------------------------------------------ guidance helpers
-    def distance_to_go(self, state: AircraftState) -> float:
-        """Along the legs to the arrival threshold, m."""
-        leg = self.legs[self.leg]
-        d = _distance(state.lat_rad, state.lon_rad, *leg.b)
-        for lg in self.legs[self.leg + 1:]:
-            d += lg.length
-        return d
-
-    def _descent_path(self, x: float, inverse: bool = False) -> float:
-        """The planned descent: 3 nm per 1000 ft to lose (times GS / TAS), reaching the runway
-        elevation 20 nm beyond the threshold's distance (the deceleration allowance), never below the
-        approach height. x = distance to go (m) -> altitude (m); inverse: altitude -> distance."""
-        elev = self.arrival.elevation_m
-        per_m = 3.0 * NM / (1000.0 * FT) * self._wind_factor
-        if inverse:
-            return (x - elev) * per_m + 20.0 * NM
-        return max(elev + self.settings.approach_height_m, elev + (x - 20.0 * NM) / per_m)
 
     def _set_phase(self, phase, state):
         if phase != self.phase:
             self.phase = phase
             self.log.append((state.t_s, phase))
 
-    def _lateral_cached(self, state: AircraftState) -> float:
-        """The lateral guidance at 10 Hz (50 Hz on the final approach below 1000 ft)."""
-        if (state.t_s >= self._lat_next or (self.legs[self.leg].final and state.h_m - self.arrival.elevation_m < 300.0)):
-            self._lat_bank = self._lateral(state)
-            self._lat_next = state.t_s + 0.1 - 1e-9
-        return self._lat_bank
-
-    def _dtg_cached(self, state: AircraftState) -> float:
-        """Distance to go, refreshed at 1 Hz and dead-reckoned in between."""
-        if state.t_s >= self._dtg_next:
-            self._dtg = self.distance_to_go(state)
-            self._dtg_t = state.t_s
-            self._dtg_next = state.t_s + 1.0 - 1e-9
-            return self._dtg
-        return self._dtg - state.ground_speed_m_s * (state.t_s - self._dtg_t)
-
-    def _lateral(self, state: AircraftState) -> float:
-        """Bank command from the legs (track-rate law)."""
-        s = self.settings
-        gs = max(state.ground_speed_m_s, 50.0)
-        r_turn = gs * gs / (G * math.tan(s.max_bank_rad))
-        leg = self.legs[self.leg]
-        lat, lon = state.lat_rad, state.lon_rad
-        if leg.final:
-            rw = self.arrival
-            along, cross = rw.along_cross(lat, lon)
-            l_int = _clamp(0.08 * -along, 600.0, 2500.0)
-            want = rw.heading_true_rad - math.atan2(cross, l_int)
-        else:
-            dtg = _distance(lat, lon, *leg.b)
-            brg = _bearing(lat, lon, *leg.b)
-            d13 = _distance(*leg.a, lat, lon)
-            xtk = R_EARTH * math.asin(_clamp(math.sin(d13 / R_EARTH) * math.sin(_bearing(*leg.a, lat, lon) - leg.course), -1.0, 1.0))
-            course = brg + math.atan2(xtk, max(dtg, 1.0))
-            want = course - math.atan2(xtk, max(2.0 * r_turn, 3000.0)) * 1.0
-            nxt = self.legs[self.leg + 1] if self.leg + 1 < len(self.legs) else None
-            if nxt is not None:
-                turn = abs(_wrap(nxt.course - course))
-                anticipate = r_turn * math.tan(0.5 * min(turn, 2.5))
-                if (dtg < max(anticipate, 200.0) or (dtg < 3000.0 and abs(_wrap(brg - state.track_rad)) > 1.6)
-                        or _along_cross(leg, lat, lon)[0] >= leg.length):
-                    self.leg += 1
-                    return self._lateral(state)
-        err = _wrap(want - state.track_rad)
-        rate = 0.06 * err
-        bank = math.atan(state.tas_m_s * rate / G)
-        return _clamp(bank, -s.max_bank_rad, s.max_bank_rad)
-
-    def _pitch_for_gamma(self, state: AircraftState, gamma_cmd: float, dt: float, bank: float,
-                         dn: float = 0.1, kp: float = 0.8) -> float:
-        """Flight-path-angle loop: pitch = gamma_cmd + alpha(required lift) + PI(gamma error).
-
-        The commanded path angle changes at most at dn g / V (a load-factor increment of
-        ``dn``: 0.1 g in normal flight, the comfort figure airline autopilots keep to)."""
-        prev = self._gamma_prev
-        if prev is None:
-            prev = state.gamma_rad
-        step = dn * G / max(state.tas_m_s, 50.0) * dt
-        gamma_cmd = _clamp(gamma_cmd, prev - step, prev + step)
-        self._gamma_prev = gamma_cmd
-        q = max(state.dynamic_pressure_pa, 200.0)
-        qs = q * self.perf.wing_area
-        need = state.mass_kg * G * math.cos(gamma_cmd) / max(math.cos(bank), 0.5)
-        cl = need / qs
-        alpha = self.lift.alpha_for_cl(cl, state.flap_position, state.speedbrake_position)
-        err = gamma_cmd - state.gamma_rad
-        self._gamma_int = _clamp(self._gamma_int + 0.4 * err * dt, -3.0 * DEG, 3.0 * DEG)
-        return pitch_from_alpha(alpha, gamma_cmd, bank) + kp * err + self._gamma_int
-
-    def _gamma_for_speed(self, state: AircraftState, v_target_tas: float, lo: float, hi: float) -> float:
-        """Speed on pitch: sin(gamma) = (T - D)/W - a_cmd/g with a_cmd = k (V_target - V)."""
-        e = v_target_tas - state.tas_m_s
-        a_cmd = _clamp(0.12 * e, -0.6, 0.6)
-        w = state.mass_kg * G
-        s = (state.thrust_n - state.drag_n) / w - a_cmd / G
-        return _clamp(math.asin(_clamp(s, -0.5, 0.5)), lo, hi)
-
-    @staticmethod
-    def _gamma_for_altitude(state: AircraftState, h_target: float, tau: float = 12.0, vs_max: float = 12.0) -> float:
-        vs = _clamp((h_target - state.h_m) / tau, -vs_max, vs_max)
-        return math.asin(_clamp(vs / max(state.tas_m_s, 30.0), -0.4, 0.4))
-
-    def _lever_for_speed(self, state: AircraftState, air, v_target_tas: float, dt: float, lever_max: float) -> float:
-        """Speed on thrust: T = D + W sin(gamma) + m a_cmd, a_cmd = PI(speed error)."""
-        e = v_target_tas - state.tas_m_s
-        self._speed_int = _clamp(self._speed_int + 0.02 * e * dt, -0.3, 0.3)
-        a_cmd = _clamp(0.25 * e, -0.8, 0.8) + self._speed_int
-        need = state.drag_n + state.mass_kg * (G * math.sin(state.gamma_rad) + a_cmd)
-        return _clamp(self._lever_from_thrust(need / self.n, air, state.mach), 0.0, lever_max)
-
-    def _lever_from_thrust(self, thrust_per_engine, air, mach):
-        return self.perf.lever_for_thrust(thrust_per_engine, air.pressure_pa, air.temperature_k, mach)
-
-    def _rating_lever(self, rating, air, mach):
-        return self.perf.lever_for_rating(rating, air.pressure_pa, air.temperature_k, mach)
-
-    @staticmethod
-    def _tas(cas, air):
-        """TAS of a CAS in the given air (subsonic isentropic, thesis eqs. 3.10-3.11)."""
-        return atm.cas_to_mach_unchecked(cas, air.pressure_pa) * air.speed_of_sound_m_s
-
-    def _speed_target_climb_cruise(self, state, air, cruise=False):
-        s = self.settings
-        lim = self.perf.limits
-        if cruise:
-            mach = self.cruise_mach
-            cas = lim.vmo_cas - 10 * KT
-        else:
-            mach = s.climb_mach or self.cruise_mach
-            if state.h_m < 10000.0 * FT:
-                cas = max(250 * KT, self._min_speed(state.mass_kg, 0) + 5 * KT)
-            else:
-                cas = s.climb_cas_m_s
-        cas = min(cas, lim.vmo_cas - 10 * KT, self.vfe[state.flap_detent] - 5 * KT,
-                  self.vfe[min(state.flap_detent + 1, len(self.vfe) - 1)] - 5 * KT if state.flap_position % 1 else math.inf)
-        tas = self._tas(cas, air)
-        tas_m = min(mach, lim.mmo - 0.02) * air.speed_of_sound_m_s
-        return min(tas, tas_m)
 
     # ------------------------------------------------------------------ the frame
     def controls(self, state: AircraftState, air, dt: float) -> Controls:
@@ -699,94 +446,3 @@ class ScriptedPilot:
         return Controls(self._theta_cmd, 0.0, levers, self._flap, True, 1.0, brakes)
 
 
-# ---------------------------------------------------------------------------- a whole flight
-@dataclass
-class FlightLog:
-    """Summary of ``fly_scripted``: phase times, extremes, the take-off and touchdown records."""
-
-    aircraft: str
-    completed: bool
-    time_s: float
-    fuel_burned_kg: float
-    ground_distance_m: float
-    phases: list
-    liftoff: object
-    touchdown: object
-    takeoff_distance_35ft_m: float | None
-    max_cas_over_vmo_m_s: float
-    max_mach_over_mmo: float
-    max_bank_rad: float
-    load_factor_range: tuple
-    tail_strike: bool
-    stalled: bool
-    vfe_exceeded_m_s: float
-    max_altitude_m: float
-    min_cas_margin: float          # min CAS / VS1G(config) airborne
-    nan_seen: bool
-    states: list = field(default_factory=list)
-
-
-def fly_scripted(perf, departure: Runway = WSSS_02C, arrival: Runway = WMKK_32L, *, mass_kg: float,
-                 fuel_by_tank_kg, cruise_altitude_m: float, cruise_mach: float, route_points=(),
-                 atmosphere=None, winds=None, dt: float = 0.02, max_time_s: float = 3.0 * 3600.0,
-                 keep_every: int = 0, seed: int = 0) -> FlightLog:
-    """Fly a whole scripted flight in-process (no ROS): Engines + Dynamics + ScriptedPilot at ``dt``."""
-    from avionics_common.atmosphere import StandardAtmosphere
-    from flight_model.engines import Engines
-
-    atm = atmosphere or StandardAtmosphere()
-    dyn = Dynamics(perf, atm, winds, runways=(departure, arrival))
-    eng = Engines(perf, seed=seed)
-    pilot = ScriptedPilot(perf, departure, arrival, cruise_altitude_m, cruise_mach, route_points)
-    pilot.reversers = eng.reverser_fitted
-    state = dyn.reset_on_runway(departure, mass_kg, fuel_by_tank_kg, flap_lever=pilot.to_flap)
-    m0 = state.mass_kg
-    lim = perf.limits
-    d35 = None
-    over_vmo = -math.inf
-    over_mmo = -math.inf
-    max_bank = 0.0
-    n_lo, n_hi = math.inf, -math.inf
-    vfe_exc = -math.inf
-    hmax = -math.inf
-    margin = math.inf
-    stalled = False
-    nan = False
-    kept = []
-    vs_cache = {}
-    steps = int(max_time_s / dt)
-    for k in range(steps):
-        air = atm.at_altitude(state.h_m)
-        c = pilot.controls(state, air, dt)
-        out = eng.step(c.thrust_lever, air, state.mach, dt, weight_on_wheels=state.on_ground)
-        state = dyn.step(c, out.thrust_n, out.fuel_flow_kg_s, dt)
-        if state.h_m != state.h_m or state.tas_m_s != state.tas_m_s:
-            nan = True
-            break
-        if keep_every and k % keep_every == 0:
-            kept.append(state)
-        if d35 is None and state.liftoff is not None and state.height_agl_m >= 35 * FT:
-            d35 = state.liftoff.ground_roll_m + _distance(state.liftoff.lat_rad, state.liftoff.lon_rad,
-                                                          state.lat_rad, state.lon_rad)
-        over_vmo = max(over_vmo, state.cas_m_s - lim.vmo_cas)
-        over_mmo = max(over_mmo, state.mach - lim.mmo)
-        hmax = max(hmax, state.h_m)
-        if not state.on_ground:
-            max_bank = max(max_bank, abs(state.bank_rad))
-            if state.height_agl_m > 50 * FT:
-                n_lo, n_hi = min(n_lo, state.load_factor), max(n_hi, state.load_factor)
-            fd = state.flap_detent
-            if state.flap_position > 0.0:
-                vfe = min(pilot.vfe[fd], pilot.vfe[min(fd + 1, len(pilot.vfe) - 1)] if state.flap_position % 1 else math.inf)
-                vfe_exc = max(vfe_exc, state.cas_m_s - vfe)
-            key = (round(state.mass_kg, -2), state.flap_detent)
-            vs = vs_cache.get(key)
-            if vs is None:
-                vs = vs_cache[key] = perf.stall_speed_cas(state.mass_kg, perf.configuration(state.flap_detent))
-            margin = min(margin, state.cas_m_s / vs)
-            stalled = stalled or state.stalled
-        if pilot.phase == "stopped":
-            break
-    return FlightLog(perf.type, pilot.phase == "stopped" and not nan, state.t_s, m0 - state.mass_kg,
-                     state.ground_distance_m, list(pilot.log), state.liftoff, state.touchdown, d35, over_vmo,
-                     over_mmo, max_bank, (n_lo, n_hi), state.tail_strike, stalled, vfe_exc, hmax, margin, nan, kept)

@@ -26,7 +26,8 @@ from flight_model.crew import (
 )
 from flight_model.mcp import Mcp
 from flight_model.phases import PhaseTracker
-from flight_model.pilot import WMKK_32L, WSSS_02C, ScriptedPilot
+from flight_model.pilot import ScriptedPilot
+from flight_model.scripted_flight import WMKK_32L, WSSS_02C
 
 PERF = load_aircraft("b744")
 MASS = 330_000.0

@@ -336,7 +336,7 @@ def test_takeoff_distance_and_initial_climb_against_published_figures(perf):
     out at V2, gear up, take-off flaps; a certified aircraft at MTOW at sea level ISA (not
     climb-limited there) meets it: (3/4 T - D) / W >= 0.030 at V2 + 10 kt.
     """
-    from flight_model.pilot import fly_scripted
+    from flight_model.scripted_flight import fly_scripted
 
     published = {"b744": 3150.0, "a343": 3000.0}[perf.type]
     fuel = [0.9 * t.capacity_kg for t in perf.tanks]

@@ -15,7 +15,8 @@ from geographiclib.geodesic import Geodesic
 
 from avionics_common.aircraft import load_aircraft
 from flight_model.dynamics import FT, KT, Runway
-from flight_model.pilot import PHASES, WMKK_32L, WSSS_02C, ScriptedPilot, fly_scripted
+from flight_model.pilot import PHASES, ScriptedPilot
+from flight_model.scripted_flight import WMKK_32L, WSSS_02C, fly_scripted
 
 RAD = math.radians
 ROUTE = [(RAD(1.75), RAD(103.40)), (RAD(2.20), RAD(102.50))]
@@ -206,7 +207,7 @@ def test_the_pilot_sequences_a_leg_once_past_its_end():
     leg = pilot.legs[1]
     lat, lon, hdg = _along(leg, 1.0)
     lat += RAD(0.1)                        # 6 nm to the side of the waypoint
-    from flight_model.pilot import _along_cross
+    from flight_model.pilot_legs import _along_cross
 
     assert _along_cross(leg, lat, lon)[0] >= leg.length - 2000.0
     state = dyn.reset_in_flight(lat, lon, 24000 * FT, 230.0, hdg, perf.masses.oew + 60000.0, fuel)

@@ -250,7 +250,8 @@ def test_takeoff_and_thrust_reduction_and_level_off(demo_core):
 
 def test_v_speeds_are_the_scripted_crews(demo_core):
     from avionics_common.aircraft import load_aircraft
-    from flight_model.pilot import WMKK_32L, WSSS_02C, ScriptedPilot
+    from flight_model.pilot import ScriptedPilot
+    from flight_model.scripted_flight import WMKK_32L, WSSS_02C
 
     perf = load_aircraft("b744")
     pilot = ScriptedPilot(perf, WSSS_02C, WMKK_32L, 24000 * FT, 0.84)

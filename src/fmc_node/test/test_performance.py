@@ -174,7 +174,7 @@ def scripted(b744):
     """The flight model flies the plan: fly_scripted (the scripted pilot) WSSS 02C -> VHHH 07R at FL350 and
     M0.85 with 300 t and 60 t of fuel; the pilot's own speeds are 320 kt / M0.85 climb, M0.85 / 300 kt descent."""
     from flight_model.dynamics import Runway
-    from flight_model.pilot import fly_scripted
+    from flight_model.scripted_flight import fly_scripted
 
     r = parse_route("WSSS/02C DCT VHHH/07R")
 
