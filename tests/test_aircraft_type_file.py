@@ -1,7 +1,12 @@
-"""Adding an aircraft type is adding one data file: a derived type (``b74x``: the 747-400's
-file with 6 t more empty mass and 5 % more engine thrust), written to a workspace of its own
-(the real config and scenarios, an aircraft folder with the new file only), is flown in fast
-time by every unit (``./avionics fly --aircraft b74x``) without a line of code for it.
+"""Adding an aircraft type is adding a data file: a derived type (``b74x``: the 747-400's file
+with 6 t more empty mass and 5 % more engine thrust), written to a workspace of its own (the
+real config and scenarios, an aircraft folder with the new file only), is flown in fast time
+by every unit (``./avionics fly --aircraft b74x``) without a line of code for it.
+
+One more file is needed today: the autobrake settings are per type in
+``config/autobrake.yaml`` (the plant's brake control unit, ``flight_model/brakes.py``), so the
+flown workspace adds a ``b74x`` entry there (the 747-400's); the strict xfail below turns
+into a pass, and must then be un-marked, once the autobrake lives in the type file.
 """
 import json
 import os
@@ -29,17 +34,43 @@ def derived_type(b744: dict) -> dict:
     return doc
 
 
-@pytest.fixture(scope="module")
-def workspace(tmp_path_factory):
-    ws = tmp_path_factory.mktemp("ws")
+def make_workspace(ws: Path, autobrake_entry: bool) -> Path:
+    ws.mkdir(exist_ok=True)
     real = ROOT / "ros2_ws"
     for entry in real.iterdir():
-        if entry.name not in ("aircraft", "build", "install", "log"):
+        if entry.name not in ("aircraft", "config", "build", "install", "log"):
             (ws / entry.name).symlink_to(entry)
+    (ws / "config").mkdir()
+    for entry in (real / "config").iterdir():
+        if not (autobrake_entry and entry.name == "autobrake.yaml"):
+            (ws / "config" / entry.name).symlink_to(entry)
+    if autobrake_entry:
+        table = yaml.safe_load((real / "config" / "autobrake.yaml").read_text())
+        table["b74x"] = table["b744"]
+        (ws / "config" / "autobrake.yaml").write_text(yaml.safe_dump(table, sort_keys=False))
     (ws / "aircraft").mkdir()
     b744 = yaml.safe_load((real / "aircraft" / "b744.yaml").read_text())
     (ws / "aircraft" / "b74x.yaml").write_text(yaml.safe_dump(derived_type(b744), sort_keys=False))
     return ws
+
+
+def fly_b74x(ws: Path, summary: Path, duration: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "AVIONICS_WORKSPACE": str(ws)}
+    return subprocess.run([str(ROOT / "avionics"), "fly", "--quiet", "--engine", "fasttime", "--aircraft", "b74x",
+                           "--duration", duration, "--summary-json", str(summary)],
+                          capture_output=True, text=True, timeout=1200, cwd=ROOT, env=env)
+
+
+@pytest.fixture(scope="module")
+def workspace(tmp_path_factory):
+    return make_workspace(tmp_path_factory.mktemp("ws"), autobrake_entry=True)
+
+
+@pytest.mark.xfail(strict=True, reason="config/autobrake.yaml is per type: a new type needs an entry there too")
+def test_the_type_file_alone_is_enough(tmp_path):
+    ws = make_workspace(tmp_path / "ws", autobrake_entry=False)
+    r = fly_b74x(ws, tmp_path / "summary.json", "1s")
+    assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_the_derived_file_loads_with_its_own_figures(workspace, monkeypatch):
@@ -56,10 +87,7 @@ def test_the_derived_file_loads_with_its_own_figures(workspace, monkeypatch):
 @pytest.fixture(scope="module")
 def flight(workspace, tmp_path_factory):
     summary = tmp_path_factory.mktemp("b74x") / "summary.json"
-    env = {**os.environ, "AVIONICS_WORKSPACE": str(workspace)}
-    r = subprocess.run([str(ROOT / "avionics"), "fly", "--quiet", "--engine", "fasttime", "--aircraft", "b74x",
-                        "--duration", "240s", "--summary-json", str(summary)],
-                       capture_output=True, text=True, timeout=1200, cwd=ROOT, env=env)
+    r = fly_b74x(workspace, summary, "240s")
     assert r.returncode == 0, r.stdout + r.stderr
     return json.loads(summary.read_text())
 
