@@ -85,6 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="ros: the ROS graph (default); fasttime: every core in one process, no ROS")
     fly.add_argument("--single-process", action="store_true",
                      help="ROS engine: every node in one process (EventsExecutor) instead of one per LRU")
+    fly.add_argument("--containers", choices=["sides"],
+                     help="ROS engine: every LRU its own node, in component containers: 'sides' = four "
+                          "processes (the plant; left, centre, right units with the recorder in the centre)")
     fly.add_argument("--record", metavar="PATH", help="record the flight to this MCAP file")
     fly.add_argument("--overwrite", action="store_true", help="replace the --record file if it exists")
     fly.add_argument("--summary-json", metavar="PATH", help="write the flight summary as JSON")
@@ -247,7 +250,8 @@ def main(argv: list[str] | None = None) -> int:
             from .flight import FlyOptions, run_fly
 
             opts = FlyOptions(aircraft=args.aircraft, route=args.route, speed=args.speed, seed=args.seed,
-                              engine=args.engine, single_process=args.single_process, record=args.record,
+                              engine=args.engine, single_process=args.single_process, containers=args.containers or "",
+                              record=args.record,
                               overwrite=args.overwrite,
                               summary_json=args.summary_json, faults=args.fault, duration_s=args.duration,
                               domain_id=args.domain_id, quiet=args.quiet, irs_start=args.irs_start,

@@ -1,6 +1,6 @@
 """Speed-up over real time of the whole demo flight (gate to stop): fast time without and
 with the recorder, the ROS graph in one process and with one process per box, each next to
-its goal (issue 11) and to the figure measured before the speed work (same machine class:
+its goal (issue 11); and the ROS graph in side containers and to the figure measured before the speed work (same machine class:
 two cores)."""
 from __future__ import annotations
 
@@ -15,7 +15,8 @@ from pathlib import Path
 BEFORE = {"demo_speedup_fasttime": 12.0, "demo_speedup_fasttime_record": 4.0,
           "demo_speedup_ros_one_process_per_unit": 1.6}
 GOALS = {"demo_speedup_fasttime": 50.0, "demo_speedup_fasttime_record": 40.0,
-         "demo_speedup_ros_one_process_per_unit": 5.0, "demo_speedup_ros_single_process": 15.0}
+         "demo_speedup_ros_one_process_per_unit": 5.0, "demo_speedup_ros_single_process": 15.0,
+         "demo_speedup_ros_side_containers": 10.0}
 
 
 def _root() -> Path:
@@ -47,6 +48,7 @@ def bench_flight_speedup(quick: bool = False) -> list[dict]:
     runs = [("demo_speedup_fasttime", ["--engine", "fasttime"]),
             ("demo_speedup_fasttime_record", ["--engine", "fasttime", "--record"]),
             ("demo_speedup_ros_single_process", ["--single-process", "--speed", "max"]),
+            ("demo_speedup_ros_side_containers", ["--containers", "sides", "--speed", "max"]),
             ("demo_speedup_ros_one_process_per_unit", ["--speed", "max"])]
     out = []
     for name, args in runs:

@@ -15,7 +15,7 @@ from avionics_bus.config import load_wiring
 from avionics_bus.failures import FaultSpecError, check_faults, parse_fault
 
 from . import registry
-from .launcher import ProcessLauncher, child_env, make_run_dir, read_summary
+from .launcher import ProcessLauncher, child_env, make_run_dir, read_summary, side_containers
 
 VERSION = "0.1.0"
 
@@ -32,6 +32,7 @@ class FlyOptions:
     seed: int = 1
     engine: str = "ros"          # ros or fasttime
     single_process: bool = False
+    containers: str = ""         # "sides": component containers (launcher.side_containers)
     record: str | None = None
     overwrite: bool = False      # replace an existing recording
     summary_json: str | None = None
@@ -96,6 +97,9 @@ def check_record_path(path: str, overwrite: bool = False) -> Path:
 
 def prepare(opts: FlyOptions):
     """Everything checked before a process starts: faults, aircraft, route, paths."""
+    if opts.containers and (opts.single_process or opts.engine == "fasttime"):
+        raise FlightError(f"--containers {opts.containers} is a way to run the ROS graph: not with "
+                          + ("--single-process" if opts.single_process else "--engine fasttime"))
     wiring = load_wiring()
     plant = wiring.plant
     if not registry.is_built(plant):
@@ -344,7 +348,7 @@ def run_ros(opts: FlyOptions, wiring, faults, record: str) -> dict:
     if not opts.quiet:
         print(f"flight: {opts.aircraft} {opts.route}, seed {opts.seed}, speed "
               f"{'max' if opts.speed == 0 else f'{opts.speed:g}x'}, ROS domain {domain}, "
-              f"{'one process' if opts.single_process else f'{len(units)} processes'}; logs in {run_dir}",
+              f"{_processes_text(opts, wiring, units)}; logs in {run_dir}",
               file=sys.stderr)
         missing = [u.name for u in registry.not_built(wiring)]
         if missing:
@@ -354,10 +358,13 @@ def run_ros(opts: FlyOptions, wiring, faults, record: str) -> dict:
     if opts.single_process:
         summary = _single_process(wiring, units, params, params_file, status, fault_log)
     else:
-        summary = _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log)
+        containers = side_containers(wiring, units) if opts.containers == "sides" else None
+        summary = _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log,
+                                 containers)
     status.end()
     summary.setdefault("completed", False)
-    summary["engine"] = "ros-single-process" if opts.single_process else "ros"
+    summary["engine"] = ("ros-single-process" if opts.single_process
+                         else f"ros-containers-{opts.containers}" if opts.containers else "ros")
     summary["faults"] = fault_log.report()
     if record:
         summary["recording"] = record
@@ -440,7 +447,17 @@ def _raise_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log):
+def _processes_text(opts, wiring, units) -> str:
+    if opts.single_process:
+        return "one process"
+    if opts.containers:
+        groups = side_containers(wiring, units)
+        return f"{len(groups)} containers ({'; '.join(f'{k}: {len(v)}' for k, v in groups.items())})"
+    return f"{len(units)} processes"
+
+
+def _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log,
+                   containers=None):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -449,7 +466,7 @@ def _multi_process(wiring, units, params_file, run_dir, process_faults, status, 
     previous_term = signal.signal(signal.SIGTERM, _raise_interrupt)
     monitor = _Monitor(status, fault_log)
     launcher = ProcessLauncher(wiring, units, params_file, child_env(domain), run_dir, process_faults,
-                               log=status.note, on_event=monitor.publish_fault)
+                               log=status.note, on_event=monitor.publish_fault, containers=containers)
     interrupted = False
     plant = wiring.plant.name
     try:

@@ -1,7 +1,8 @@
 """The process launcher of ``./avionics fly`` (there is no ros2 launch on PyPI).
 
 Starts every built LRU as its own OS process (or all in this process with
-``--single-process``), in a ROS domain of its own, and waits for the plant to end the
+``--single-process``, or grouped into component containers with ``--containers sides``:
+see :mod:`avionics_ros.container`), in a ROS domain of its own, and waits for the plant to end the
 flight. It watches the processes, stops them all cleanly on Ctrl-C / SIGTERM (SIGINT
 first so the recorder finalises its file, then SIGTERM, then SIGKILL), and carries out
 process-level faults (kill, freeze, restart) at their simulated time.
@@ -24,6 +25,23 @@ from avionics_bus.wiring import UnitSpec, Wiring
 from . import registry
 
 STOP_GRACE_S = 10.0
+SIDES = {1: "left", 2: "right", 3: "centre"}
+CONTAINER_CHOICES = ("sides",)
+
+
+def side_containers(wiring: Wiring, units: list[UnitSpec]) -> dict[str, list[str]]:
+    """``--containers sides``: the plant alone; the left, centre and right units by their SDI
+    (1, 3, 2: irs_l, adc_1, fmc_l, fcc_l on the left); the recorder and the units of no side
+    in the centre."""
+    groups: dict[str, list[str]] = {"plant": [], "left": [], "centre": [], "right": []}
+    for u in units:
+        if u.role == "plant":
+            groups["plant"].append(u.name)
+        elif u.role == "recorder":
+            groups["centre"].append(u.name)
+        else:
+            groups[SIDES.get(u.sdi, "centre")].append(u.name)
+    return {name: members for name, members in groups.items() if members}
 
 
 @dataclass
@@ -35,13 +53,25 @@ class Child:
     frozen: bool = False
     expected_exit: bool = False
     restarts: int = 0
+    container: "Container | None" = None   # the process hosting the unit, if shared
+    removed: bool = False                   # killed inside its container
 
     @property
     def pid(self) -> int | None:
         return self.proc.pid if self.proc else None
 
     def alive(self) -> bool:
-        return self.proc is not None and self.proc.poll() is None
+        return self.proc is not None and self.proc.poll() is None and not self.removed
+
+
+@dataclass
+class Container:
+    """A component container process (several units' nodes) and its control file."""
+    name: str
+    argv: list[str]
+    log_path: Path
+    control_path: Path
+    proc: subprocess.Popen | None = None
 
 
 @dataclass
@@ -59,17 +89,26 @@ class ProcessFaultSchedule:
 
 class ProcessLauncher:
     def __init__(self, wiring: Wiring, units: list[UnitSpec], params_file: str, env: dict,
-                 run_dir: Path, process_faults: list[Failure], log=print, on_event=None):
+                 run_dir: Path, process_faults: list[Failure], log=print, on_event=None,
+                 containers: dict[str, list[str]] | None = None):
         self.wiring = wiring
         self.env = env
         self.run_dir = run_dir
         self.log = log
         self.children: dict[str, Child] = {}
+        self.containers: dict[str, Container] = {}
+        for name, members in (containers or {}).items():
+            control = run_dir / f"{name}.control"
+            argv = [sys.executable, "-m", "avionics_ros.container", "--units", ",".join(members),
+                    "--control", str(control), "--ros-args", "--params-file", params_file, "--log-level", "warn"]
+            self.containers[name] = Container(name, argv, run_dir / f"container-{name}.log", control)
+        host = {m: self.containers[name] for name, members in (containers or {}).items() for m in members}
         for u in units:
             argv = [sys.executable, registry.executable(u), "--ros-args", "-r", f"__node:={u.name}",
                     "-p", f"unit:={u.name}", "--params-file", params_file,
                     "--log-level", "warn"]
-            self.children[u.name] = Child(u, argv, run_dir / f"{u.name}.log")
+            c = host.get(u.name)
+            self.children[u.name] = Child(u, argv, c.log_path if c else run_dir / f"{u.name}.log", container=c)
         self.faults = ProcessFaultSchedule(sorted(process_faults, key=lambda f: f.start_s))
         self.events: list[dict] = []
         self.on_event = on_event  # each process fault as it acts (a fault event dict)
@@ -77,6 +116,9 @@ class ProcessLauncher:
     # ------------------------------------------------------------ life cycle
     def start(self, name: str) -> None:
         c = self.children[name]
+        if c.container is not None:
+            self._start_container(c.container)
+            return
         log = open(c.log_path, "ab")
         # a session of its own: the terminal's Ctrl-C reaches the launcher only, which
         # then stops the children in order
@@ -86,20 +128,49 @@ class ProcessLauncher:
         c.frozen = False
         c.expected_exit = False
 
+    def _start_container(self, k: Container) -> None:
+        if k.proc is not None and k.proc.poll() is None:
+            return
+        log = open(k.log_path, "ab")
+        k.proc = subprocess.Popen(k.argv, env=self.env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        log.close()
+        for c in self.children.values():
+            if c.container is k:
+                c.proc, c.frozen, c.expected_exit, c.removed = k.proc, False, False, False
+
     def start_all(self) -> None:
         plant = self.wiring.plant.name
         order = sorted(self.children, key=lambda n: (n == plant, self.children[n].unit.role != "recorder"))
+        if self.containers:   # the containers in the same order: the plant's last
+            hosts = {self.children[n].container.name: None for n in order}
+            order = sorted(self.children, key=lambda n: list(hosts).index(self.children[n].container.name))
         for name in order:  # recorder first, plant last
             self.start(name)
 
     def signal(self, name: str, sig: int) -> None:
         c = self.children[name]
+        if c.container is not None:      # a unit inside a container: the container acts on its node
+            action = {signal.SIGKILL: "kill", signal.SIGSTOP: "freeze", signal.SIGCONT: "resume"}.get(sig)
+            if action is None:
+                raise ValueError(f"{name} runs in container {c.container.name}: no per-unit {signal.Signals(sig).name}")
+            if c.alive() or (action == "resume" and c.proc is not None and c.proc.poll() is None):
+                self._control(c.container, name, action)
+                c.removed = action == "kill"
+            return
         if c.alive():
             os.kill(c.pid, sig)
 
+    def _control(self, k: Container, unit: str, action: str) -> None:
+        with open(k.control_path, "a") as fh:
+            fh.write(json.dumps({"unit": unit, "action": action}) + "\n")
+        os.kill(k.proc.pid, signal.SIGUSR1)
+
     def stop_all(self) -> None:
         """SIGINT every live child (after SIGCONT for frozen ones), wait, then escalate."""
-        live = [c for c in self.children.values() if c.alive()]
+        live = [c for c in self.children.values() if c.alive() and c.container is None]
+        live += [Child(self.children[next(n for n, c in self.children.items() if c.container is k)].unit,
+                       k.argv, k.log_path, proc=k.proc)
+                 for k in self.containers.values() if k.proc is not None and k.proc.poll() is None]
         for c in live:
             c.expected_exit = True
             if c.frozen:
@@ -127,22 +198,28 @@ class ProcessLauncher:
                 self.faults.resumes.remove((t, f))
                 self.signal(f.unit, signal.SIGCONT)
                 self.children[f.unit].frozen = False
-                self._event(t_s, f, "end", "resumed (SIGCONT)")
+                self._event(t_s, f, "end", "resumed" + ("" if self.children[f.unit].container else " (SIGCONT)"))
         for f in self.faults.due(t_s):
             c = self.children.get(f.unit)
             if c is None:
                 self.log(f"launcher: fault {f.spec()}: {f.unit} is not running")
                 continue
+            where = f" in container {c.container.name}" if c.container is not None else ""
             if f.kind == "kill":
                 c.expected_exit = True
                 self.signal(f.unit, signal.SIGKILL)
-                self._event(t_s, f, "start", "killed (SIGKILL)")
+                self._event(t_s, f, "start", f"killed{where or ' (SIGKILL)'}")
             elif f.kind == "freeze":
                 self.signal(f.unit, signal.SIGSTOP)
                 c.frozen = True
-                self._event(t_s, f, "start", "frozen (SIGSTOP)")
+                self._event(t_s, f, "start", f"frozen{where or ' (SIGSTOP)'}")
                 if f.duration_s is not None:
                     self.faults.resumes.append((f.start_s + f.duration_s, f))
+            elif f.kind == "restart" and c.container is not None:
+                self._control(c.container, f.unit, "restart")
+                c.restarts += 1
+                c.removed = c.frozen = False
+                self._event(t_s, f, "start", f"restarted in container {c.container.name}")
             elif f.kind == "restart":
                 c.expected_exit = True
                 self.signal(f.unit, signal.SIGKILL)
