@@ -52,7 +52,6 @@ from .sensors import (
     PitotStaticLine,
     RadioAltimeter,
     RadioStation,
-    SyntheticTerrain,
     VorReceiver,
 )
 
@@ -199,7 +198,10 @@ class Plant:
             raise ValueError(f"route {params.route!r}: the plant needs a departure and an arrival runway")
         self.departure, self.arrival = to_runway(dep), to_runway(arr)
         airports = [(r.threshold_lat_rad, r.threshold_lon_rad, r.elevation_m) for r in (self.departure, self.arrival)]
-        self.terrain = SyntheticTerrain(airports, seed=self.seed)
+        from avionics_common.terrain import flight_terrain, spec_from_parameter
+
+        # the GPWS builds the same terrain from the same runways, seed and scenario features
+        self.terrain = flight_terrain(airports, self.seed, spec_from_parameter(getattr(params, "terrain", "")))
         self.dyn = Dynamics(self.perf, self.atmosphere, self.winds, self.terrain.elevation_m,
                             runways=(self.departure, self.arrival))
         self.engines = Engines(self.perf, seed=self.seed)
