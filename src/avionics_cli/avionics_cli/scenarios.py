@@ -90,6 +90,7 @@ class Scenario:
     faults: list[str]
     expect: list[Expectation]
     description: str = ""
+    tags: tuple[str, ...] = ()
 
     @property
     def label(self) -> str:
@@ -129,10 +130,13 @@ def load(path: str | Path) -> Scenario:
         line = d.key_lines.get(key, d.line) if isinstance(d, _Marked) else 1
         return f"{path}:{line}"
 
-    unknown = set(doc) - {"name", "description", "flight", "faults", "expect"}
+    unknown = set(doc) - {"name", "description", "tags", "flight", "faults", "expect"}
     if unknown:
         k = sorted(unknown)[0]
-        raise ScenarioError(f"{at(doc, k)}: unknown key {k!r} (keys: name, description, flight, faults, expect)")
+        raise ScenarioError(f"{at(doc, k)}: unknown key {k!r} (keys: name, description, tags, flight, faults, expect)")
+    tags = doc.get("tags") or []
+    if not isinstance(tags, list) or not all(isinstance(t, str) and re.fullmatch(r"[a-z][a-z0-9_-]*", t) for t in tags):
+        raise ScenarioError(f"{at(doc, 'tags')}: tags is a list of lower-case words, e.g. [quick, gpws]")
     flight = doc.get("flight") or {}
     if not isinstance(flight, dict):
         raise ScenarioError(f"{at(doc, 'flight')}: flight must be a mapping")
@@ -165,7 +169,7 @@ def load(path: str | Path) -> Scenario:
         _check_args(e, f"{path}:{item.line}", parsed)
         expect.append(e)
     return Scenario(str(path), str(doc.get("name") or path.stem), dict(flight), faults, expect,
-                    str(doc.get("description") or ""))
+                    str(doc.get("description") or ""), tuple(tags))
 
 
 def _check_args(e: Expectation, where: str, faults) -> None:
