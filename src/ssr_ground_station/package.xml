@@ -7,7 +7,13 @@
   <maintainer email="avionics@example.org">Avionics model team</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>avionics_bus</exec_depend>
+  <exec_depend>avionics_ros</exec_depend>
+  <exec_depend>navdata</exec_depend>
   <exec_depend>xpdr_node</exec_depend>
+  <test_depend>fdr_node</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

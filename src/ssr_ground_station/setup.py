@@ -16,5 +16,5 @@ setup(
     maintainer_email="avionics@example.org",
     description="A ground station outside the aircraft: SSR interrogations and an ADS-B receiver decoding with pyModeS",
     license="Apache-2.0",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["ssr_ground_station = ssr_ground_station.node:main"]},
 )

@@ -158,6 +158,11 @@ def load(path: str | Path) -> Scenario:
         check_faults(parsed, registry.failure_kinds(wiring), registry.failure_params(wiring))
     except FaultSpecError as exc:
         raise ScenarioError(f"{at(doc, 'faults')}: {exc}") from None
+    for i, f in enumerate(parsed):
+        if f.level == "process":  # the fast-time engine has no processes to kill or stop
+            line = doc.key_lines.get("faults", 0) + 1 + i if isinstance(doc, _Marked) else 1
+            raise ScenarioError(f"{path}:{line}: {f.kind} is a process fault, which the fast-time runner cannot "
+                                f"enact; use {f.unit}:silent@... (the bus goes silent) instead")
     expect = []
     for item in doc.get("expect") or []:
         if not isinstance(item, dict) or len(item) != 1:
