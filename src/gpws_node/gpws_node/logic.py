@@ -660,7 +660,9 @@ class Gpws:
                 value = d.ra
             elif d.baro is not None and self.runways:  # runway field clearance floor
                 rw, edge = self.nearest_runway(inp.lat_rad, inp.lon_rad)
-                if edge <= c.field_max:
+                # not within the runway's envelope edge: over the runway the floor is 0 and a few
+                # metres of static-source error in the flare would sound TOO LOW TERRAIN at touchdown
+                if 0.0 < edge <= c.field_max:
                     above = d.baro - rw.elevation_m
                     if above < c.field_floor(max(edge, 0.0)):
                         value = max(above, 0.0)

@@ -200,6 +200,22 @@ def test_tcf_terrain_inhibit_switch(h):
     assert "tcf_too_low_terrain" not in s.step(inp).alerts
 
 
+def test_no_field_clearance_alert_over_the_runway_in_the_flare(h):
+    """Over the runway (inside the envelope edge) a baro altitude a few metres under the field
+    elevation (static-source error in the flare, seen in a nominal flight) is no TOO LOW TERRAIN;
+    just outside the edge the floor applies."""
+    rw = h.runway()
+    for along_m in (-0.2 * h.NM, 0.0, 300.0):        # inside the 0.25 NM margin, the threshold, past it
+        lat, lon = rw.point(along_m)
+        inp = h.air(20.0, cas_kt=140.0, gear_down=True, flaps_landing=True, lat_rad=lat, lon_rad=lon,
+                    baro_altitude_m=rw.elevation_m - 5.0)
+        assert "tcf_too_low_terrain" not in h.Sim(runways=[rw]).airborne(inp).step(inp).alerts, along_m
+    lat, lon = _tcf_point(h, rw, 0.1)
+    inp = h.air(2000.0, cas_kt=140.0, gear_down=True, flaps_landing=True, lat_rad=lat, lon_rad=lon,
+                baro_altitude_m=rw.elevation_m - 5.0)
+    assert "tcf_too_low_terrain" in h.Sim(runways=[rw]).airborne(inp).step(inp).alerts
+
+
 @pytest.mark.parametrize("edge_nm, floor_ft", [(4.0, 300.0), (1.5, 300.0), (1.0, 200.0), (0.5, 100.0)])
 def test_runway_field_clearance_floor(h, edge_nm, floor_ft):
     """[REF] 300 ft above the field at 1.5-5 NM, 200 d inside (RA out of the TCF's way)."""

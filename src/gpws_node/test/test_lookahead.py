@@ -111,7 +111,6 @@ def test_descending_towards_flat_ground_far_from_a_runway(h):
     inp = lambda t: h.air((alt0 + vs * t) / h.FT, descent_fpm=2000.0, lat_rad=0.1, lon_rad=1.8,
                           ground_speed_m_s=128.0, track_rad=0.0, baro_altitude_m=alt0 + vs * t)
     s = h.Sim(terrain=terrain).airborne(inp(0.0))
-    t0 = s.t
     out = s.step(inp(0.0))
     expect = (alt0 - 100 * h.FT) / -vs
     assert out.time_to_conflict_s == pytest.approx(expect, abs=1e-6)
