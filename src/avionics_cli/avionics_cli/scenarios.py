@@ -7,6 +7,11 @@
       - eicas: {message: FIRE ENG 3, level: WARNING, within: 1s, after: eec_3:fire}
       - no_autopilot_disconnect: true
 
+``tags`` (optional, lower-case words) group scenarios: ``make test`` flies the ones tagged
+``quick`` (tests/test_scenarios.py) and checks every other file loads. Process faults
+(``kill``, ``freeze``, ``restart``) are refused: the fast-time runner has no processes
+(``silent`` is the bus-level way to lose a unit).
+
 ``./avionics scenario run FILE...`` flies each in fast time and checks every expectation
 from what the avionics sent (the EICAS page lines, the GPWS words, the FCCs' monitor and
 mode words: decoded from the bus as a display would) and from the plant's truth
@@ -603,3 +608,41 @@ def run(args, out=None) -> int:
     if any(r.error for r in results):
         return 2
     return 0 if n_pass == len(results) else 1
+
+
+# ---------------------------------------------------------------- benchmark
+def bench_scenarios(quick: bool = False) -> list[dict]:
+    """Scenarios per hour of wall time, flown by this machine's cores: the library's quick
+    scenarios (in quick mode two 30 s flights) on one process and on a pool of two, and
+    the campaign's speed-up with the second worker."""
+    import tempfile
+
+    from avionics_bus.config import workspace_dir
+
+    library = workspace_dir() / "scenarios"
+    with tempfile.TemporaryDirectory() as d:
+        if quick:
+            paths = []
+            for seed in (1, 2):
+                p = Path(d) / f"bench_{seed}.yaml"
+                p.write_text(f"name: bench {seed}\nflight: {{seed: {seed}, duration: 30s}}\nexpect:\n"
+                             "  - completed: false\n")
+                paths.append(str(p))
+        else:
+            paths = [str(p) for p in sorted(library.glob("*.yaml")) if "quick" in load(p).tags]
+        figures = {}
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            results = run_many(paths, workers=workers)
+            wall = time.perf_counter() - t0
+            if any(r.error for r in results):
+                raise RuntimeError("; ".join(r.error for r in results if r.error))
+            figures[workers] = len(paths) / wall * 3600.0
+    return [
+        {"name": "scenarios_per_hour_one_worker", "value": round(figures[1], 1), "unit": "scenarios/h",
+         "higher_is_better": True},
+        {"name": "scenarios_per_hour_two_workers", "value": round(figures[2], 1), "unit": "scenarios/h",
+         "higher_is_better": True},
+        {"name": "scenario_campaign_speedup_two_workers", "value": round(figures[2] / figures[1], 2), "unit": "x",
+         "higher_is_better": True},
+    ]
