@@ -192,3 +192,20 @@ def test_the_command_writes_junit_and_exits_non_zero_on_a_failure(tiny_scenarios
     assert code == 1 and "1/2 scenarios passed" in out.getvalue()
     suite = JUnitXml.fromfile(str(junit))
     assert (suite.tests, suite.failures, suite.errors) == (2, 1, 0)
+
+
+def test_the_weather_qnh_and_a_wrong_altimeter_setting_reach_the_plant_and_the_adcs(tmp_path):
+    from adc_node.core import make_core
+    from avionics_cli.flight import params_of
+
+    p = write(tmp_path, "name: t\nflight: {duration: 10s, qnh: 980, altimeter_setting: 1013.25}\n"
+                        "expect:\n  - completed: false\n")
+    params = params_of(scenarios._options(load(p)))
+    assert (params.qnh_hpa, params.altimeter_setting_hpa) == (980.0, 1013.25)
+    assert make_core("adc_1", params).qnh_pa == pytest.approx(101325.0)
+    from dataclasses import replace
+
+    assert make_core("adc_1", replace(params, altimeter_setting_hpa=0.0)).qnh_pa == pytest.approx(98000.0)
+    from avionics_ros.params import validate
+
+    assert "altimeter_setting_hpa 500" in validate(replace(params, altimeter_setting_hpa=500.0))

@@ -147,4 +147,5 @@ def make_core(unit_name: str, params) -> AdcCore:
     from avionics_common.aircraft import load_aircraft
 
     perf = load_aircraft(params.aircraft)
-    return AdcCore(unit_name, params.qnh_hpa * 100.0, perf.limits.vmo_cas, perf.limits.mmo)
+    setting_hpa = float(getattr(params, "altimeter_setting_hpa", 0.0) or params.qnh_hpa)  # the crew's setting
+    return AdcCore(unit_name, setting_hpa * 100.0, perf.limits.vmo_cas, perf.limits.mmo)

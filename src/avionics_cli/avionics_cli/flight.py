@@ -60,6 +60,8 @@ class FlyOptions:
     callsign: str = ""
     decision_height_ft: float = 200.0
     terrain: str = ""                   # terrain features (YAML text or file)
+    qnh_hpa: float = 1013.25            # the true sea-level pressure
+    altimeter_setting_hpa: float = 0.0  # the crew's baro setting (0: the QNH)
     start_time_utc: str = ""            # the flight's date and time (default: now)
 
 
@@ -195,7 +197,8 @@ def params_of(opts: FlyOptions, **more):
 
     start = {"start_time_utc": opts.start_time_utc} if opts.start_time_utc else {}
     crew = {"xpdr_squawk": ",".join(opts.squawks) or "2000", "xpdr_callsign": opts.callsign,
-            "decision_height_ft": float(opts.decision_height_ft), "terrain": opts.terrain}
+            "decision_height_ft": float(opts.decision_height_ft), "terrain": opts.terrain,
+            "qnh_hpa": float(opts.qnh_hpa), "altimeter_setting_hpa": float(opts.altimeter_setting_hpa)}
     return FlightParams(aircraft=opts.aircraft, route=opts.route, seed=opts.seed, irs_start=opts.irs_start,
                         **loading(opts), faults=list(opts.faults) or [""], max_sim_time_s=opts.duration_s,
                         **start, **crew, **more)

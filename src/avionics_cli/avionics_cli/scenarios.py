@@ -29,6 +29,11 @@ Expectations (times: 90, 90s, 20m, 1h20m; ``after`` is a time or a fault of the 
 - ``touchdown: {runway, past_threshold_m: [lo, hi], centreline_m, sink_ft_s}``;
 - ``max_altitude_ft: N``; ``max_track_excursion_nm: N`` (from the route's legs);
 - ``completed: true|false``; ``flown_by_crew: false`` (no crew take-over).
+
+Flight keys beyond the loading: ``qnh`` (hPa, the true sea-level pressure) and
+``altimeter_setting`` (hPa, what the crew set on the ADCs; a wrong setting makes every
+baro-corrected altitude, the one the FCCs fly, wrong by about 27 ft per hPa); ``terrain``
+(features the plant, its radio altimeters and the GPWS all see).
 """
 from __future__ import annotations
 
@@ -46,7 +51,7 @@ EXPECTATION_KINDS = ("eicas", "no_eicas", "gpws", "no_gpws", "isolated", "not_is
 FLIGHT_KEYS = {"aircraft", "route", "seed", "duration", "cruise_fl", "zfw_kg", "fuel_kg", "cost_index",
                "allow_fuel_shortage", "wind", "isa_dev", "forecast_wind", "forecast_isa_dev", "drag_factor",
                "fuel_flow_factor", "fmc_drag_factor", "fmc_fuel_flow_factor", "squawk", "callsign",
-               "decision_height", "terrain", "irs_start"}
+               "decision_height", "terrain", "irs_start", "qnh", "altimeter_setting"}
 GPWS_AURALS = {"sink_rate": "SINK RATE", "pull_up": "PULL UP", "terrain": "TERRAIN TERRAIN", "dont_sink": "DON'T SINK",
                "too_low_gear": "TOO LOW GEAR", "too_low_flaps": "TOO LOW FLAPS", "too_low_terrain": "TOO LOW TERRAIN",
                "glideslope": "GLIDESLOPE", "terrain_pull_up": "TERRAIN TERRAIN PULL UP",
@@ -359,7 +364,8 @@ def _options(sc: Scenario):
                       callsign=str(f.get("callsign", "")), decision_height_ft=float(f.get("decision_height", 200.0)),
                       terrain=f["terrain"] if isinstance(f.get("terrain"), str) else
                       (yaml.safe_dump(f["terrain"]) if f.get("terrain") else ""),
-                      irs_start=str(f.get("irs_start", "aligned")))
+                      irs_start=str(f.get("irs_start", "aligned")), qnh_hpa=float(f.get("qnh", 1013.25)),
+                      altimeter_setting_hpa=float(f.get("altimeter_setting", 0.0)))
     return opts
 
 

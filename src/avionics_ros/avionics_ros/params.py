@@ -51,6 +51,7 @@ class FlightParams:
     start_time_utc: str = "2026-01-01T00:00:00Z"  # the flight's date and time (recording log times)
     # crew settings
     decision_height_ft: float = 200.0   # radio minimums (GPWS MINIMUMS callout); 0: none
+    altimeter_setting_hpa: float = 0.0  # the baro setting on the ADCs (0: the QNH; another value is a wrong setting)
     terrain: str = ""                   # terrain features a scenario adds: YAML text or a file
     xpdr_squawk: str = "2000"           # Mode A code (four octal digits)
     xpdr_callsign: str = ""             # flight identification (up to 8 of A-Z, 0-9, space)
@@ -103,6 +104,8 @@ def validate(p: FlightParams) -> str | None:
         return str(exc)
     if not 0.0 <= p.decision_height_ft <= 2500.0:
         return f"decision_height_ft {p.decision_height_ft} is outside 0-2500 ft"
+    if p.altimeter_setting_hpa and not 870.0 <= p.altimeter_setting_hpa <= 1085.0:
+        return f"altimeter_setting_hpa {p.altimeter_setting_hpa} is outside 870-1085 hPa (0: the QNH)"
     if p.xpdr_selected not in (1, 2):
         return f"xpdr_selected {p.xpdr_selected} must be 1 or 2"
     for spec in p.fault_list():
