@@ -209,3 +209,17 @@ def test_the_weather_qnh_and_a_wrong_altimeter_setting_reach_the_plant_and_the_a
     from avionics_ros.params import validate
 
     assert "altimeter_setting_hpa 500" in validate(replace(params, altimeter_setting_hpa=500.0))
+
+
+def test_no_eicas_counts_a_failure_disconnect_but_not_the_crews_after_the_roll_out():
+    from avionics_cli.scenarios import Expectation, Observations, evaluate
+
+    summary = {"phases": [{"phase": "approach", "time_s": 100.0}, {"phase": "rollout", "time_s": 30.0}]}
+    obs = Observations(eicas=[(120.0, ">AUTOPILOT DISC", "WARNING")])
+    assert evaluate(Expectation("no_eicas", ["WARNING"], 1), obs, summary, {})[0]           # at 120 s: the crew's
+    obs = Observations(eicas=[(99.0, ">AUTOPILOT DISC", "WARNING"), (120.0, "ENG 2 FAIL", "CAUTION")])
+    ok, _, why = evaluate(Expectation("no_eicas", ["WARNING"], 1), obs, summary, {})
+    assert not ok and ">AUTOPILOT DISC (WARNING) at 0:01:39" in why                          # before the roll-out
+    ok, _, why = evaluate(Expectation("no_eicas", {"level": ["WARNING", "CAUTION"], "ignore": [">autopilot disc"]},
+                                      1), obs, summary, {})
+    assert not ok and why == "ENG 2 FAIL (CAUTION) at 0:02:00"

@@ -21,7 +21,8 @@ Expectations (times: 90, 90s, 20m, 1h20m; ``after`` is a time or a fault of the 
 - ``eicas: {message, level, within, after}``: the message shows on the EICAS page (at
   that level) within ``within`` of ``after`` (default: any time);
 - ``no_eicas: {level}`` (or a list of levels): no message of those levels shows (e.g.
-  ``[WARNING, CAUTION]`` for a nominal flight); ``ignore: [texts]`` excepts some;
+  ``[WARNING, CAUTION]`` for a nominal flight; the crew's own autopilot disconnect after
+  the roll-out is not counted); ``ignore: [texts]`` excepts some;
 - ``gpws: {aural, within, after}`` / ``no_gpws: true`` (callouts excepted);
 - ``isolated: {unit, within, after}`` / ``not_isolated: [units]``: the FCC monitor;
 - ``autopilot_disconnect: {within, after}`` / ``no_autopilot_disconnect: true`` (the
@@ -444,9 +445,11 @@ def evaluate(e: Expectation, obs: Observations, summary: dict, fault_times: dict
             return False, what, f"{text} came up at {_clock(hits[0][0])} as {hits[0][1]}, not in the window"
         return False, what, f"{text} never came up (seen: {', '.join(sorted({tx for _, tx, _ in obs.eicas})) or 'none'})"
     if e.kind == "no_eicas":
-        levels = set(a if isinstance(a, list) else [a.get("level")] if isinstance(a, dict) else [a])
+        wanted = a.get("level") if isinstance(a, dict) else a
+        levels = set(wanted if isinstance(wanted, list) else [wanted])
         ignore = {str(x).upper() for x in (a.get("ignore", []) if isinstance(a, dict) else [])}
-        bad = [(t, tx, lv) for t, tx, lv in obs.eicas if lv in levels and tx.upper() not in ignore]
+        bad = [(t, tx, lv) for t, tx, lv in obs.eicas if lv in levels and tx.upper() not in ignore
+               and not (tx.upper() == ">AUTOPILOT DISC" and _normal_disconnect(t, summary))]
         return (not bad, what, "none came up" if not bad else
                 "; ".join(f"{tx} ({lv}) at {_clock(t)}" for t, tx, lv in bad[:5]))
     if e.kind == "gpws":
