@@ -6,8 +6,8 @@ above its range, a failure or silence = RA failed), ``air_data`` (CAS, baro-corr
 altitude, altitude rate), ``inertial`` (roll, inertial vertical speed, position, ground
 speed, true track), ``ils`` (glideslope deviation; the localizer too once the wiring
 gives it), ``flaps`` (flap lever: ``landing_configuration``), ``gear`` (all three down
-and locked). Optional ports the logic uses when the wiring gives them (see
-PROPOSED_CHANGES.md): ``autoflight`` (FCC 306 ``autopilot_engaged``), ``minimums``
+and locked). Optional ports the logic uses when the wiring gives them (none
+wired today): ``autoflight`` (FCC 306 ``autopilot_engaged``), ``minimums``
 (a decision height label), ``switches`` (flap override, G/S inhibit, terrain override,
 self-test); until then the decision height is the flight's (default 200 ft, CAT I).
 

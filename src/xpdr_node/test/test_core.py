@@ -140,7 +140,7 @@ def test_make_core_defaults_and_parameters():
 
 # ------------------------------------------------------------------ the proposed wiring
 def proposed_wiring(tmp_path):
-    """wiring.yaml with the change of PROPOSED_CHANGES.md section 2 applied."""
+    """wiring.yaml with the transponder's optional inputs (now in the wiring itself: applying them again is harmless)."""
     import yaml
 
     from avionics_bus.config import config_path, load_wiring

@@ -4,7 +4,7 @@
 Inputs (wiring.yaml, ``xpdr``): ``air_data`` pressure altitude (ADC 203); ``inertial``
 present position (IRS 310/311), ground speed (312), true track (313), inertial
 vertical velocity (365, baro-inertial, so reported as a barometric vertical rate).
-Optional labels and ports, read when the wiring gives them (PROPOSED_CHANGES.md): ``gear``
+Optional labels and ports, read when the wiring gives them (all wired today): ``gear``
 (LGCIU weight on wheels: on ground); for the Comm-B registers, ``air_data``
 computed_airspeed (sent as the BDS 6,0 IAS: the ADC has no IAS label), mach,
 true_airspeed, altitude_rate, baro_correction; ``inertial`` roll_angle,
