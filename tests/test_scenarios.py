@@ -223,3 +223,18 @@ def test_no_eicas_counts_a_failure_disconnect_but_not_the_crews_after_the_roll_o
     ok, _, why = evaluate(Expectation("no_eicas", {"level": ["WARNING", "CAUTION"], "ignore": [">autopilot disc"]},
                                       1), obs, summary, {})
     assert not ok and why == "ENG 2 FAIL (CAUTION) at 0:02:00"
+
+
+def test_terrain_in_a_scenario_is_checked_at_load_and_passed_to_the_flight(tmp_path):
+    from avionics_cli.flight import params_of
+    from avionics_common.terrain import spec_from_parameter
+
+    p = write(tmp_path, "name: t\nflight:\n  duration: 10s\n  terrain: {peak: {lat_deg: 51.5, lon_deg: -1.0, "
+                        "height_m: 900, radius_m: 4000}}\nexpect:\n  - completed: false\n")
+    params = params_of(scenarios._options(load(p)))
+    assert spec_from_parameter(params.terrain) == {"peak": {"lat_deg": 51.5, "lon_deg": -1.0, "height_m": 900,
+                                                            "radius_m": 4000}}
+    p = write(tmp_path, "name: t\nflight:\n  duration: 10s\n  terrain: {peak: {lat_deg: 51.5, lon_deg: -1.0, "
+                        "height_m: 900}}\nexpect:\n  - completed: false\n")
+    with pytest.raises(ScenarioError, match=rf"^{p}:4: terrain: features\[0\]\.peak\.radius_m: missing"):
+        load(p)

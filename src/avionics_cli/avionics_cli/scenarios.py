@@ -156,6 +156,13 @@ def load(path: str | Path) -> Scenario:
             raise ScenarioError(f"{at(flight, k)}: unknown flight key {k!r}; keys: {', '.join(sorted(FLIGHT_KEYS))}")
     if "duration" in flight:
         _time(flight["duration"], at(flight, "duration"))
+    if flight.get("terrain"):
+        from avionics_common.terrain import TerrainError, spec_from_parameter, terrain_from_spec
+
+        try:
+            terrain_from_spec(spec_from_parameter(_plain(flight["terrain"])), source="terrain")
+        except TerrainError as exc:
+            raise ScenarioError(f"{at(flight, 'terrain')}: {exc}") from None
     wiring = load_wiring()
     faults = [str(f) for f in (doc.get("faults") or [])]
     parsed = []
@@ -184,8 +191,17 @@ def load(path: str | Path) -> Scenario:
         e = Expectation(kind, args, item.line)
         _check_args(e, f"{path}:{item.line}", parsed)
         expect.append(e)
-    return Scenario(str(path), str(doc.get("name") or path.stem), dict(flight), faults, expect,
+    return Scenario(str(path), str(doc.get("name") or path.stem), _plain(flight), faults, expect,
                     str(doc.get("description") or ""), tuple(tags))
+
+
+def _plain(x):
+    """The loader's line-marked mappings as plain dicts (they go to YAML and to workers)."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_plain(v) for v in x]
+    return x
 
 
 def _check_args(e: Expectation, where: str, faults) -> None:
