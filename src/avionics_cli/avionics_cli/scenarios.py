@@ -7,6 +7,11 @@
       - eicas: {message: FIRE ENG 3, level: WARNING, within: 1s, after: eec_3:fire}
       - no_autopilot_disconnect: true
 
+``tags`` (optional, lower-case words) group scenarios: ``make test`` flies the ones tagged
+``quick`` (tests/test_scenarios.py) and checks every other file loads. Process faults
+(``kill``, ``freeze``, ``restart``) are refused: the fast-time runner has no processes
+(``silent`` is the bus-level way to lose a unit).
+
 ``./avionics scenario run FILE...`` flies each in fast time and checks every expectation
 from what the avionics sent (the EICAS page lines, the GPWS words, the FCCs' monitor and
 mode words: decoded from the bus as a display would) and from the plant's truth
@@ -16,7 +21,8 @@ Expectations (times: 90, 90s, 20m, 1h20m; ``after`` is a time or a fault of the 
 - ``eicas: {message, level, within, after}``: the message shows on the EICAS page (at
   that level) within ``within`` of ``after`` (default: any time);
 - ``no_eicas: {level}`` (or a list of levels): no message of those levels shows (e.g.
-  ``[WARNING, CAUTION]`` for a nominal flight); ``ignore: [texts]`` excepts some;
+  ``[WARNING, CAUTION]`` for a nominal flight; the crew's own autopilot disconnect after
+  the roll-out is not counted); ``ignore: [texts]`` excepts some;
 - ``gpws: {aural, within, after}`` / ``no_gpws: true`` (callouts excepted);
 - ``isolated: {unit, within, after}`` / ``not_isolated: [units]``: the FCC monitor;
 - ``autopilot_disconnect: {within, after}`` / ``no_autopilot_disconnect: true`` (the
@@ -24,6 +30,11 @@ Expectations (times: 90, 90s, 20m, 1h20m; ``after`` is a time or a fault of the 
 - ``touchdown: {runway, past_threshold_m: [lo, hi], centreline_m, sink_ft_s}``;
 - ``max_altitude_ft: N``; ``max_track_excursion_nm: N`` (from the route's legs);
 - ``completed: true|false``; ``flown_by_crew: false`` (no crew take-over).
+
+Flight keys beyond the loading: ``qnh`` (hPa, the true sea-level pressure) and
+``altimeter_setting`` (hPa, what the crew set on the ADCs; a wrong setting makes every
+baro-corrected altitude, the one the FCCs fly, wrong by about 27 ft per hPa); ``terrain``
+(features the plant, its radio altimeters and the GPWS all see).
 """
 from __future__ import annotations
 
@@ -41,7 +52,7 @@ EXPECTATION_KINDS = ("eicas", "no_eicas", "gpws", "no_gpws", "isolated", "not_is
 FLIGHT_KEYS = {"aircraft", "route", "seed", "duration", "cruise_fl", "zfw_kg", "fuel_kg", "cost_index",
                "allow_fuel_shortage", "wind", "isa_dev", "forecast_wind", "forecast_isa_dev", "drag_factor",
                "fuel_flow_factor", "fmc_drag_factor", "fmc_fuel_flow_factor", "squawk", "callsign",
-               "decision_height", "terrain", "irs_start"}
+               "decision_height", "terrain", "irs_start", "qnh", "altimeter_setting"}
 GPWS_AURALS = {"sink_rate": "SINK RATE", "pull_up": "PULL UP", "terrain": "TERRAIN TERRAIN", "dont_sink": "DON'T SINK",
                "too_low_gear": "TOO LOW GEAR", "too_low_flaps": "TOO LOW FLAPS", "too_low_terrain": "TOO LOW TERRAIN",
                "glideslope": "GLIDESLOPE", "terrain_pull_up": "TERRAIN TERRAIN PULL UP",
@@ -90,6 +101,7 @@ class Scenario:
     faults: list[str]
     expect: list[Expectation]
     description: str = ""
+    tags: tuple[str, ...] = ()
 
     @property
     def label(self) -> str:
@@ -129,10 +141,13 @@ def load(path: str | Path) -> Scenario:
         line = d.key_lines.get(key, d.line) if isinstance(d, _Marked) else 1
         return f"{path}:{line}"
 
-    unknown = set(doc) - {"name", "description", "flight", "faults", "expect"}
+    unknown = set(doc) - {"name", "description", "tags", "flight", "faults", "expect"}
     if unknown:
         k = sorted(unknown)[0]
-        raise ScenarioError(f"{at(doc, k)}: unknown key {k!r} (keys: name, description, flight, faults, expect)")
+        raise ScenarioError(f"{at(doc, k)}: unknown key {k!r} (keys: name, description, tags, flight, faults, expect)")
+    tags = doc.get("tags") or []
+    if not isinstance(tags, list) or not all(isinstance(t, str) and re.fullmatch(r"[a-z][a-z0-9_-]*", t) for t in tags):
+        raise ScenarioError(f"{at(doc, 'tags')}: tags is a list of lower-case words, e.g. [quick, gpws]")
     flight = doc.get("flight") or {}
     if not isinstance(flight, dict):
         raise ScenarioError(f"{at(doc, 'flight')}: flight must be a mapping")
@@ -141,6 +156,13 @@ def load(path: str | Path) -> Scenario:
             raise ScenarioError(f"{at(flight, k)}: unknown flight key {k!r}; keys: {', '.join(sorted(FLIGHT_KEYS))}")
     if "duration" in flight:
         _time(flight["duration"], at(flight, "duration"))
+    if flight.get("terrain"):
+        from avionics_common.terrain import TerrainError, spec_from_parameter, terrain_from_spec
+
+        try:
+            terrain_from_spec(spec_from_parameter(_plain(flight["terrain"])), source="terrain")
+        except TerrainError as exc:
+            raise ScenarioError(f"{at(flight, 'terrain')}: {exc}") from None
     wiring = load_wiring()
     faults = [str(f) for f in (doc.get("faults") or [])]
     parsed = []
@@ -154,6 +176,11 @@ def load(path: str | Path) -> Scenario:
         check_faults(parsed, registry.failure_kinds(wiring), registry.failure_params(wiring))
     except FaultSpecError as exc:
         raise ScenarioError(f"{at(doc, 'faults')}: {exc}") from None
+    for i, f in enumerate(parsed):
+        if f.level == "process":  # the fast-time engine has no processes to kill or stop
+            line = doc.key_lines.get("faults", 0) + 1 + i if isinstance(doc, _Marked) else 1
+            raise ScenarioError(f"{path}:{line}: {f.kind} is a process fault, which the fast-time runner cannot "
+                                f"enact; use {f.unit}:silent@... (the bus goes silent) instead")
     expect = []
     for item in doc.get("expect") or []:
         if not isinstance(item, dict) or len(item) != 1:
@@ -164,8 +191,17 @@ def load(path: str | Path) -> Scenario:
         e = Expectation(kind, args, item.line)
         _check_args(e, f"{path}:{item.line}", parsed)
         expect.append(e)
-    return Scenario(str(path), str(doc.get("name") or path.stem), dict(flight), faults, expect,
-                    str(doc.get("description") or ""))
+    return Scenario(str(path), str(doc.get("name") or path.stem), _plain(flight), faults, expect,
+                    str(doc.get("description") or ""), tuple(tags))
+
+
+def _plain(x):
+    """The loader's line-marked mappings as plain dicts (they go to YAML and to workers)."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_plain(v) for v in x]
+    return x
 
 
 def _check_args(e: Expectation, where: str, faults) -> None:
@@ -345,7 +381,8 @@ def _options(sc: Scenario):
                       callsign=str(f.get("callsign", "")), decision_height_ft=float(f.get("decision_height", 200.0)),
                       terrain=f["terrain"] if isinstance(f.get("terrain"), str) else
                       (yaml.safe_dump(f["terrain"]) if f.get("terrain") else ""),
-                      irs_start=str(f.get("irs_start", "aligned")))
+                      irs_start=str(f.get("irs_start", "aligned")), qnh_hpa=float(f.get("qnh", 1013.25)),
+                      altimeter_setting_hpa=float(f.get("altimeter_setting", 0.0)))
     return opts
 
 
@@ -424,9 +461,11 @@ def evaluate(e: Expectation, obs: Observations, summary: dict, fault_times: dict
             return False, what, f"{text} came up at {_clock(hits[0][0])} as {hits[0][1]}, not in the window"
         return False, what, f"{text} never came up (seen: {', '.join(sorted({tx for _, tx, _ in obs.eicas})) or 'none'})"
     if e.kind == "no_eicas":
-        levels = set(a if isinstance(a, list) else [a.get("level")] if isinstance(a, dict) else [a])
+        wanted = a.get("level") if isinstance(a, dict) else a
+        levels = set(wanted if isinstance(wanted, list) else [wanted])
         ignore = {str(x).upper() for x in (a.get("ignore", []) if isinstance(a, dict) else [])}
-        bad = [(t, tx, lv) for t, tx, lv in obs.eicas if lv in levels and tx.upper() not in ignore]
+        bad = [(t, tx, lv) for t, tx, lv in obs.eicas if lv in levels and tx.upper() not in ignore
+               and not (tx.upper() == ">AUTOPILOT DISC" and _normal_disconnect(t, summary))]
         return (not bad, what, "none came up" if not bad else
                 "; ".join(f"{tx} ({lv}) at {_clock(t)}" for t, tx, lv in bad[:5]))
     if e.kind == "gpws":
@@ -594,3 +633,41 @@ def run(args, out=None) -> int:
     if any(r.error for r in results):
         return 2
     return 0 if n_pass == len(results) else 1
+
+
+# ---------------------------------------------------------------- benchmark
+def bench_scenarios(quick: bool = False) -> list[dict]:
+    """Scenarios per hour of wall time, flown by this machine's cores: the library's quick
+    scenarios (in quick mode two 30 s flights) on one process and on a pool of two, and
+    the campaign's speed-up with the second worker."""
+    import tempfile
+
+    from avionics_bus.config import workspace_dir
+
+    library = workspace_dir() / "scenarios"
+    with tempfile.TemporaryDirectory() as d:
+        if quick:
+            paths = []
+            for seed in (1, 2):
+                p = Path(d) / f"bench_{seed}.yaml"
+                p.write_text(f"name: bench {seed}\nflight: {{seed: {seed}, duration: 30s}}\nexpect:\n"
+                             "  - completed: false\n")
+                paths.append(str(p))
+        else:
+            paths = [str(p) for p in sorted(library.glob("*.yaml")) if "quick" in load(p).tags]
+        figures = {}
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            results = run_many(paths, workers=workers)
+            wall = time.perf_counter() - t0
+            if any(r.error for r in results):
+                raise RuntimeError("; ".join(r.error for r in results if r.error))
+            figures[workers] = len(paths) / wall * 3600.0
+    return [
+        {"name": "scenarios_per_hour_one_worker", "value": round(figures[1], 1), "unit": "scenarios/h",
+         "higher_is_better": True},
+        {"name": "scenarios_per_hour_two_workers", "value": round(figures[2], 1), "unit": "scenarios/h",
+         "higher_is_better": True},
+        {"name": "scenario_campaign_speedup_two_workers", "value": round(figures[2] / figures[1], 2), "unit": "x",
+         "higher_is_better": True},
+    ]
