@@ -94,15 +94,12 @@ def check_record_path(path: str, overwrite: bool = False) -> Path:
     return p.resolve()
 
 
-def prepare(opts: FlyOptions):
-    """Everything checked before a process starts: faults, aircraft, route, paths."""
-    wiring = load_wiring()
+def check_fault_specs(specs, wiring, engine: str = "ros") -> list:
+    """``--fault`` specs parsed and checked (also a fault typed into ``./avionics view``)."""
     plant = wiring.plant
-    if not registry.is_built(plant):
-        raise FlightError(f"the plant ({plant.equipment.package}) is not built; run `make setup`")
     faults = []
     try:
-        for spec in opts.faults:
+        for spec in specs:
             faults.append(parse_fault(spec))
         check_faults(faults, registry.failure_kinds(wiring), registry.failure_params(wiring))
     except FaultSpecError as exc:
@@ -111,8 +108,18 @@ def prepare(opts: FlyOptions):
         if f.level == "process" and (f.unit == plant.name or wiring.units[f.unit].equipment.hosted_by):
             raise FlightError(f"fault {f.spec()}: {f.unit} is not a process of its own "
                               f"(the plant hosts it); use a unit-level kind")
-        if f.level == "process" and opts.engine == "fasttime":
+        if f.level == "process" and engine == "fasttime":
             raise FlightError(f"fault {f.spec()}: process faults need the ROS engine")
+    return faults
+
+
+def prepare(opts: FlyOptions):
+    """Everything checked before a process starts: faults, aircraft, route, paths."""
+    wiring = load_wiring()
+    plant = wiring.plant
+    if not registry.is_built(plant):
+        raise FlightError(f"the plant ({plant.equipment.package}) is not built; run `make setup`")
+    faults = check_fault_specs(opts.faults, wiring, opts.engine)
     plant_core = registry.core_module(plant)
     check = getattr(plant_core, "check_flight", None)
     if check is not None:
@@ -399,7 +406,7 @@ class _Monitor:
         from rosgraph_msgs.msg import Clock
         from std_msgs.msg import String
 
-        from avionics_ros.messages import CLOCK_QOS, CLOCK_TOPIC, FAULT_TOPIC, STATUS_TOPIC
+        from avionics_ros.messages import CLOCK_QOS, CLOCK_TOPIC, FAULT_REQUEST_TOPIC, FAULT_TOPIC, STATUS_TOPIC
 
         self.node = rclpy.create_node("avionics_launcher")
         self.time_s = 0.0
@@ -411,6 +418,17 @@ class _Monitor:
         self.node.create_subscription(String, FAULT_TOPIC, self._on_fault, 100)
         self._fault_pub = self.node.create_publisher(String, FAULT_TOPIC, 100)
         self._String = String
+        # process faults requested during the flight (./avionics view): the launcher acts on them
+        self.process_requests: list = []
+        self.node.create_subscription(String, FAULT_REQUEST_TOPIC, self._on_fault_request, 10)
+
+    def _on_fault_request(self, msg) -> None:
+        try:
+            f = parse_fault(msg.data)
+        except FaultSpecError:
+            return
+        if f.level == "process":
+            self.process_requests.append(f)
 
     def _on_clock(self, msg) -> None:
         self.time_s = msg.clock.sec + msg.clock.nanosec * 1e-9
@@ -456,6 +474,9 @@ def _multi_process(wiring, units, params_file, run_dir, process_faults, status, 
         launcher.start_all()
         while True:
             rclpy.spin_once(monitor.node, timeout_sec=0.02)
+            if monitor.process_requests:
+                launcher.faults.pending.extend(monitor.process_requests)
+                monitor.process_requests.clear()
             launcher.act(monitor.time_s)
             for c in launcher.unexpected_exits():
                 if c.unit.name == plant:

@@ -35,6 +35,7 @@ from .messages import (
     CLOCK_QOS,
     CLOCK_TOPIC,
     DIAGNOSTICS_TOPIC,
+    FAULT_REQUEST_TOPIC,
     FAULT_TOPIC,
     LATCHED_QOS,
     LATCHED_READER_QOS,
@@ -68,6 +69,7 @@ class _LockstepBase(Node):
         self._ready_pub = self.create_publisher(String, READY_TOPIC, LATCHED_QOS)
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
         self._fault_pub = self.create_publisher(String, FAULT_TOPIC, 100)
+        self._fault_req_sub = self.create_subscription(String, FAULT_REQUEST_TOPIC, self._on_fault_request, 10)
         self._ready_sent = False
         self._absent: set[str] = set()
         self._waiting_since: float | None = None
@@ -110,6 +112,20 @@ class _LockstepBase(Node):
         self.get_logger().warning(f"fault {event.event}: {event.failure.spec()} at {event.time_s:.1f} s")
         self._fault_pub.publish(String(data=json.dumps(event.as_dict())))
 
+    def _on_fault_request(self, msg: String) -> None:
+        """A fault injected during the flight (checked by its sender, ``./avionics view``):
+        the unit it names takes it, as if it had been given at the start."""
+        try:
+            failure = parse_fault(msg.data)
+        except ValueError as exc:
+            self.get_logger().warning(f"fault request {msg.data!r} refused: {exc}")
+            return
+        if failure.level != "process":
+            self._inject(failure)
+
+    def _inject(self, failure) -> None:
+        """Overridden: deliver ``failure`` if it is this node's."""
+
     def _publish_diagnostics(self, frame: int, level: int, message: str, values: dict) -> None:
         if (frame - self._last_diag_frame) * self.frame_ns < DIAGNOSTICS_EVERY_S * 1e9:
             return
@@ -148,6 +164,10 @@ class UnitNode(_LockstepBase):
         self._next = 0
         self._timer = self.create_timer(0.05, self._watch, clock=self._steady)
         self._inputs_by_topic = {s.topic_name: s for s in self._subs}
+
+    def _inject(self, failure) -> None:
+        if failure.unit == self.unit.name:
+            self.runner.inject(failure)
 
     # -------------------------------------------------------- callbacks
     def _on_clock(self, msg: ClockMsg) -> None:
@@ -288,6 +308,10 @@ class PlantNode(_LockstepBase):
         self.end_frame = (round(self.params.max_sim_time_s * 1e9 / self.frame_ns)
                           if self.params.max_sim_time_s > 0 else None)
         self.stats = {"frames": 0, "absent_events": 0}
+
+    def _inject(self, failure) -> None:
+        if failure.unit == self.unit.name or failure.unit in self.plant.hosted:
+            self.plant.failures.add(failure)
 
     # -------------------------------------------------------- start-up
     def expected_ready(self) -> set[str]:

@@ -21,6 +21,7 @@ DIAGNOSTICS_TOPIC = "/diagnostics"       # diagnostic_msgs/DiagnosticArray
 STATUS_TOPIC = "/avionics/flight_status"  # std_msgs/String (JSON), from the plant
 RECORDER_ACK_TOPIC = "/avionics/recorder_ack"  # std_msgs/UInt64: frames recorded
 FAULT_TOPIC = "/avionics/fault"          # std_msgs/String: a fault spec, live
+FAULT_REQUEST_TOPIC = "/avionics/fault_request"  # std_msgs/String: a fault spec to inject now (./avionics view)
 
 # Flight-test instrumentation: the plant's true state, for analysis only (no unit reads it).
 TRUTH_TOPICS = {
