@@ -18,6 +18,7 @@
   <exec_depend>flight_recordings</exec_depend>
   <exec_depend>fmc_node</exec_depend>
   <exec_depend>navdata</exec_depend>
+  <exec_depend>view_node</exec_depend>
   <exec_depend>ssr_ground_station</exec_depend>
   <exec_depend>xpdr_node</exec_depend>
   <test_depend>python3-pytest</test_depend>

@@ -128,6 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="stop after this much simulated time (e.g. 600s, 20m); default: the whole flight")
     fly.add_argument("--domain-id", type=_domain_id, help="ROS_DOMAIN_ID 0-232 (default: a free one of its own)")
     fly.add_argument("--quiet", action="store_true", help="no live status line")
+    fly.add_argument("--view", action="store_true", help="also serve the teaching view (prints its URL)")
     crew = fly.add_argument_group("crew settings")
     crew.add_argument("--squawk", action="append", default=[], metavar="CODE[@TIME]",
                       help="transponder code (four octal digits, default 2000); CODE@TIME sets it during the "
@@ -156,6 +157,16 @@ def build_parser() -> argparse.ArgumentParser:
     graph.add_argument("--format", choices=["text", "dot", "mermaid"], default="text")
     graph.add_argument("--output", "-o", metavar="FILE",
                        help="write to FILE; .png, .svg or .pdf draws a picture")
+
+    view = sub.add_parser("view", help="the teaching view in a browser: architecture, bus health, cockpit",
+                          description="The architecture with each bus coloured by its health, a unit's labels "
+                                      "and ports, fault injection, PFD/ND/EICAS/CDU from bus words: of the "
+                                      "running flight, or of a recording (FILE) with a time slider. Prints one "
+                                      "URL (127.0.0.1).")
+    view.add_argument("file", nargs="?", help="a recording to replay (default: the running flight)")
+    view.add_argument("--domain-id", type=_domain_id, help="ROS_DOMAIN_ID of the flight (default: the running one)")
+    view.add_argument("--port", type=_nonneg_int, default=0, help="TCP port on 127.0.0.1 (default: a free one)")
+    view.add_argument("--speed", type=_speed, default=1.0, help="replay: simulated seconds per second (default 1)")
 
     bus = sub.add_parser("bus", help="bus tools", description="Bus tools.")
     bus_sub = bus.add_subparsers(dest="bus_command", required=True, metavar="ACTION")
@@ -251,7 +262,8 @@ def main(argv: list[str] | None = None) -> int:
                               drag_factor=args.drag_factor, fuel_flow_factor=args.fuel_flow_factor,
                               fmc_drag_factor=args.fmc_drag_factor, fmc_fuel_flow_factor=args.fmc_fuel_flow_factor,
                               start_time_utc=args.start_time, keep_logs=args.keep_logs, squawks=args.squawk,
-                              callsign=args.callsign, decision_height_ft=args.decision_height, terrain=args.terrain)
+                              callsign=args.callsign, decision_height_ft=args.decision_height, terrain=args.terrain,
+                              view=args.view)
             return run_fly(opts)
         if args.command == "predict":
             from fmc_node import predict_cli
@@ -259,6 +271,10 @@ def main(argv: list[str] | None = None) -> int:
             return predict_cli.run(args)
         if args.command == "graph":
             return run_graph(args)
+        if args.command == "view":
+            from . import view_cli
+
+            return view_cli.run(args)
         if args.command == "bus":
             from .bus_echo import echo
 

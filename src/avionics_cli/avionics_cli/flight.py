@@ -61,6 +61,7 @@ class FlyOptions:
     decision_height_ft: float = 200.0
     terrain: str = ""                   # terrain features (YAML text or file)
     start_time_utc: str = ""            # the flight's date and time (default: now)
+    view: bool = False                  # also serve the teaching view (./avionics view)
 
 
 def check_record_path(path: str, overwrite: bool = False) -> Path:
@@ -316,6 +317,8 @@ def format_status(s: dict) -> str:
 def run_fly(opts: FlyOptions, out=sys.stdout) -> int:
     """Flies; 0 when the flight ended (or flew the --duration asked for), 1 when not."""
     wiring, faults, record = prepare(opts)
+    if opts.view and opts.engine == "fasttime":
+        raise FlightError("--view needs the ROS engine (the view listens to the graph's buses)")
     if opts.engine == "fasttime":
         from .fasttime import run_fasttime
 
@@ -358,10 +361,20 @@ def run_ros(opts: FlyOptions, wiring, faults, record: str) -> dict:
             print(f"flight: not built yet (their buses stay silent): {', '.join(missing)}", file=sys.stderr)
     os.environ["ROS_DOMAIN_ID"] = str(domain)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    if opts.single_process:
-        summary = _single_process(wiring, units, params, params_file, status, fault_log)
-    else:
-        summary = _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log)
+    view = None
+    if opts.view:
+        from .view_cli import ViewProcess
+
+        view = ViewProcess(domain)
+        print(f"view: {view.url}", flush=True)
+    try:
+        if opts.single_process:
+            summary = _single_process(wiring, units, params, params_file, status, fault_log)
+        else:
+            summary = _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log)
+    finally:
+        if view is not None:
+            view.stop()
     status.end()
     summary.setdefault("completed", False)
     summary["engine"] = "ros-single-process" if opts.single_process else "ros"

@@ -299,6 +299,9 @@ def svg(lay: Layout, title: str = "") -> str:
         out.append(f'<g class="bus" id="bus-{bus.bus}" data-bus="{bus.bus}" stroke="{colour}" '
                    f'data-marker="arrow-{bus.system}"><title>/a429/{bus.bus}</title>')
         out.append(f'<path class="trunk" d="{path_d(bus.trunk)}" fill="none" stroke-width="2"/>')
+        t = lay.boxes[bus.bus]
+        out.append(f'<text class="rate" id="rate-{bus.bus}" x="{t.x + t.w + 3:.1f}" y="{t.cy - 3:.1f}" '
+                   f'font-size="8" stroke="none" fill="#555"></text>')
         for br in bus.branches:
             cls = "branch xchan" if br.cross_channel else "branch"
             width = 2.2 if br.cross_channel else 1.1

@@ -5,8 +5,8 @@ cockpit displays. Pure (no ROS): the bridge node, the replay and the tests feed 
 Bus health (one colour per bus, :data:`HEALTH`), judged in simulated time:
 ``none``   never heard (not built, not running);
 ``ok``     frames arriving, every label fresh and in normal operation;
-``degraded`` some label not in normal operation (no computed data, functional test) or
-           no longer refreshed by its transmitter (stale in the bus's own frames);
+``degraded`` some label in functional test, or no longer refreshed by its transmitter
+           (stale in the bus's own frames); no computed data alone is normal (counted);
 ``failed`` a label says failure warning, or the unit has an active injected fault;
 ``silent`` no frame for longer than the bus's slowest label may be stale (a killed,
            frozen or silenced unit).
@@ -135,7 +135,7 @@ class BusMonitor:
             return {"state": "none", "rate_wps": 0.0, "age_s": None, "words": 0}
         age = self.now_ns - table.last_rx_ns
         worst = Status.NORMAL
-        stale = 0
+        stale = ncd = 0
         windows = self.stale_after_ns[bus]
         for word, t, _ in table.slots.values():
             spec = table.specs.get(word & 0xFF)
@@ -146,7 +146,10 @@ class BusMonitor:
                 _, status = spec.decode(word)
             except ValueError:
                 status = Status.NO_COMPUTED_DATA
-            worst = max(worst, status)
+            if status is Status.NO_COMPUTED_DATA:
+                ncd += 1          # normal on a healthy bus (e.g. no glideslope at take-off)
+            else:
+                worst = max(worst, status)
         faults = sorted(self.faults.get(bus, {}))
         if age > self.silent_after_ns[bus]:
             state = "silent"
@@ -157,7 +160,7 @@ class BusMonitor:
         else:
             state = "ok"
         return {"state": state, "rate_wps": round(rate, 1), "age_s": round(age / 1e9, 3), "words": self.words_total[bus],
-                "worst_ssm": worst.name, "stale_labels": stale, "faults": faults}
+                "worst_ssm": worst.name, "stale_labels": stale, "ncd_labels": ncd, "faults": faults}
 
     def snapshot(self) -> dict:
         """The architecture page's state: every bus's health, the active faults, the time."""
