@@ -30,9 +30,11 @@ def run(args) -> int:
         return run_replay(args.file, wiring, port=args.port, speed=args.speed, on_url=announce)
     from view_node.node import run_live
 
+    from . import registry
     from .bus_echo import find_domain
     from .flight import check_fault_specs
 
+    registry.failure_kinds(wiring)     # imports every core now, not at the first fault typed in
     domain = find_domain(args.domain_id)
     os.environ["ROS_DOMAIN_ID"] = str(domain)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"

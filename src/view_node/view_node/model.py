@@ -79,7 +79,9 @@ class BusMonitor:
             windows = [t.spec.max_interval_s * margin * 1e9 for t in eq.transmits]
             self.stale_after_ns[name] = {t.spec.name: w for t, w in zip(eq.transmits, windows)}
             self.silent_after_ns[name] = max(windows) + SILENT_ALLOWANCE_S * 1e9
-        self.now_ns = 0
+        self.now_ns = 0            # reads and ages are judged at this time (see _reference_now)
+        self._newest_ns = 0
+        self.clock_ns = 0
         self._frames: dict[str, deque] = {n: deque() for n in self.transmitters}
         self.words_total = dict.fromkeys(self.transmitters, 0)
         self.faults: dict[str, dict[str, dict]] = {}     # unit -> spec -> event of the active faults
@@ -103,18 +105,29 @@ class BusMonitor:
         q = self._frames[msg.source]
         q.append((t, len(msg.payload)))
         self.words_total[msg.source] += len(msg.payload)
-        if t > self.now_ns:
-            self.now_ns = t
-        while q and q[0][0] < self.now_ns - RATE_WINDOW_S * 1e9:
+        if t > self._newest_ns:
+            self._newest_ns = t
+        while q and q[0][0] < self._newest_ns - RATE_WINDOW_S * 1e9:
             q.popleft()
         if msg.source == "eicas":
             self._feed_eicas(msg.payload)
-        if self.now_ns >= self._next_trail_ns:
+        if self._newest_ns >= self._next_trail_ns:
+            self._reference_now()
             self._sample_trail()
 
     def clock(self, t_ns: int) -> None:
-        """The plant's /clock: simulated time goes on even when every bus is silent."""
-        self.now_ns = max(self.now_ns, int(t_ns))
+        """The plant's /clock (shown; health is judged from the buses' own frames)."""
+        self.clock_ns = max(self.clock_ns, int(t_ns))
+
+    def _reference_now(self) -> None:
+        """The time reads are judged at: the median of the latest frame times of the buses
+        heard lately. Buses reach a bridge with different delays (the units lag the plant
+        by a few frames, a busy bridge takes them in bursts); against the median a bus is
+        silent only when it has really stopped, not when another bus came in first."""
+        newest = self._newest_ns
+        recent = sorted(t.last_rx_ns for t in self.shared.buses.values()
+                        if t.last_rx_ns is not None and newest - t.last_rx_ns < 2e9)
+        self.now_ns = recent[len(recent) // 2] if recent else newest
 
     def fault_event(self, event: dict) -> None:
         """A /avionics/fault event (JSON dict: time_s, event start/end, unit, kind, spec)."""
@@ -164,7 +177,8 @@ class BusMonitor:
 
     def snapshot(self) -> dict:
         """The architecture page's state: every bus's health, the active faults, the time."""
-        return {"type": "health", "t_s": round(self.now_ns / 1e9, 3),
+        self._reference_now()
+        return {"type": "health", "t_s": round(self.now_ns / 1e9, 3), "clock_s": round(self.clock_ns / 1e9, 3),
                 "buses": {b: self.bus_health(b) for b in self.transmitters},
                 "faults": {u: sorted(s) for u, s in self.faults.items() if s},
                 "colours": HEALTH}
@@ -175,6 +189,7 @@ class BusMonitor:
         with the source each port selected (``best``) or every source (``each``)."""
         if unit not in self.wiring.units:
             raise KeyError(f"no unit {unit!r}")
+        self._reference_now()
         u = self.wiring.units[unit]
         labels = []
         if u.transmits_a429:
@@ -371,6 +386,7 @@ class BusMonitor:
                 f"VREF {show('vref', 'kt', '{:.0f}KT'):>19}"]
 
     def cockpit(self) -> dict:
+        self._reference_now()
         return {"type": "cockpit", "t_s": round(self.now_ns / 1e9, 3), "pfd": self.pfd(), "nd": self.nd(),
                 "eicas": self.eicas(), "cdu": self.cdu()}
 

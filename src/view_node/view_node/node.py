@@ -53,13 +53,18 @@ class LiveSource:
         self._thread.start()
 
     def _spin(self) -> None:
+        from rclpy.executors import ExternalShutdownException
+
         while self._running:
             try:
                 self._executor.spin_once(timeout_sec=0.1)
-            except Exception:   # noqa: BLE001  (shutdown under way)
-                if self._running:
-                    raise
+            except ExternalShutdownException:    # SIGINT/SIGTERM: rclpy shut down, the server stops
                 return
+
+    def stopped(self) -> bool:
+        import rclpy
+
+        return not rclpy.ok()
 
     def _on_bus(self, raw: bytes) -> None:
         try:
@@ -102,6 +107,7 @@ class LiveSource:
 
         self._running = False
         self._thread.join(timeout=2)
+        self._executor.shutdown(timeout_sec=1)
         self.node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
@@ -115,7 +121,8 @@ def run_live(wiring, checker=None, domain: int | None = None, port: int = 0, on_
     try:
         from .server import serve
 
-        serve(source, svg(lay), lay.as_dict(), port=port, on_url=on_url, stop=stop)
+        serve(source, svg(lay), lay.as_dict(), port=port, on_url=on_url,
+              stop=lambda: source.stopped() or (stop is not None and stop()))
     finally:
         source.close()
     return 0

@@ -29,9 +29,8 @@ def _string_of_cdr(data: bytes) -> str:
 
 class ReplaySource:
     def __init__(self, path: str, wiring, speed: float = 1.0):
-        from flight_recordings.mcapfile import RecordingFile
-
         from avionics_ros.messages import from_cdr
+        from flight_recordings.mcapfile import RecordingFile
 
         self.path = path
         self.wiring = wiring

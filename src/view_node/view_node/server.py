@@ -71,8 +71,7 @@ def make_app(source, layout_svg: str, layout_json: dict, period_s: float = UPDAT
 
     async def fault_h(request):
         body = await request.json()
-        with source.lock:
-            return web.json_response(source.inject(str(body.get("spec", ""))))
+        return web.json_response(source.inject(str(body.get("spec", ""))))
 
     async def ws_h(request):
         ws = web.WebSocketResponse(heartbeat=20)
@@ -105,8 +104,11 @@ def make_app(source, layout_svg: str, layout_json: dict, period_s: float = UPDAT
                     req = json.loads(msg.data)
                 except ValueError:
                     continue
-                with source.lock:
+                if "fault" in req:       # checked outside the lock: the check may import every core
                     reply = handle_request(source, req, state)
+                else:
+                    with source.lock:
+                        reply = handle_request(source, req, state)
                 if reply is not None:
                     await ws.send_str(json.dumps(reply))
         finally:
