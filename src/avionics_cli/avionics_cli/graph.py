@@ -1,7 +1,7 @@
 """``./avionics graph``: the boxes, their buses and who reads which label.
 
-Text (default), Graphviz DOT, Mermaid, or a picture (PNG/SVG/PDF, drawn with networkx
-and matplotlib) from the wiring table.
+Text (default), Graphviz DOT, Mermaid, or a picture (SVG as the browser view draws it,
+PNG/PDF with matplotlib; the layout is view_node.layout's) from the wiring table.
 """
 from __future__ import annotations
 
@@ -10,10 +10,6 @@ from collections import defaultdict
 from avionics_bus.wiring import Wiring
 
 from . import registry
-
-# drawing columns, left to right, by equipment
-LAYERS = [["flight_model"], ["ra", "ils", "dme", "vor", "eec", "sfcc", "lgciu"],
-          ["irs", "adc"], ["fmc", "fcmc", "xpdr"], ["fcc", "gpws"], ["eicas"], ["fdr"]]
 
 
 def readers_by_label(wiring: Wiring, unit: str) -> dict[str, list[str]]:
@@ -106,29 +102,64 @@ def output_kind(path: str, fmt: str | None) -> str:
 
 
 def picture(wiring: Wiring, path: str) -> None:
+    """The architecture picture (view_node.layout: systems, one arrow per bus, redundancy);
+    SVG as the browser view draws it, other formats drawn with matplotlib."""
+    from view_node.layout import KIND_FILL, SYSTEM_COLOUR, layout, svg
+
+    lay = layout(wiring)
+    title = ("Avionics architecture: one arrow per ARINC 429 bus, from its transmitter to its readers; "
+             "dashed: analog sensor lines; boxes: plant (orange), sensor boxes the plant models (yellow), "
+             "units (green)")
+    if path.lower().endswith(".svg"):
+        with open(path, "w") as fh:
+            fh.write(svg(lay, title))
+        return
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import networkx as nx
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+    from matplotlib.path import Path as MPath
 
-    g = nx.DiGraph()
-    layer_of = {eq: i for i, names in enumerate(LAYERS) for eq in names}
-    for u in wiring.units.values():
-        g.add_node(u.name, layer=layer_of.get(u.equipment.name, len(LAYERS)))
-    for a, b, _ in edges(wiring):
-        g.add_edge(a, b)
-    pos = nx.multipartite_layout(g, subset_key="layer")
-    fig, ax = plt.subplots(figsize=(16, 10))
-    colours = ["#f4a261" if wiring.units[n].role == "plant" else
-               "#e9c46a" if wiring.units[n].equipment.hosted_by else
-               "#90be6d" if registry.is_built(wiring.units[n]) else "#d3d3d3" for n in g.nodes]
-    nx.draw_networkx_nodes(g, pos, node_color=colours, node_size=1400, ax=ax)
-    nx.draw_networkx_labels(g, pos, font_size=7, ax=ax)
-    nx.draw_networkx_edges(g, pos, alpha=0.25, arrowsize=8, ax=ax, connectionstyle="arc3,rad=0.05")
-    ax.set_title("Avionics graph: plant (orange), sensor boxes (yellow), built units (green), "
-                 "not built yet (grey); edges: ARINC 429 buses and sensor lines")
+    codes = {"M": MPath.MOVETO, "L": MPath.LINETO, "C": MPath.CURVE4}
+
+    def mpath(p):
+        verts, kinds = [], []
+        for op, *vals in p:
+            pts = list(zip(vals[::2], vals[1::2]))
+            verts += pts
+            kinds += [codes[op]] * len(pts)
+        return MPath(verts, kinds)
+
+    scale = 0.012
+    fig, ax = plt.subplots(figsize=(lay.width * scale, (lay.height + 30) * scale))
+    ax.set_xlim(0, lay.width)
+    ax.set_ylim(lay.height, -30)
     ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(path)
+    ax.set_title(title, fontsize=8, loc="left", wrap=True)
+    for g in lay.groups:
+        ax.add_patch(FancyBboxPatch((g.x, g.y), g.w, g.h, boxstyle="round,pad=0,rounding_size=6",
+                                    facecolor=g.colour, alpha=0.08, edgecolor="none"))
+        ax.add_patch(FancyBboxPatch((g.x, g.y), g.w, g.h, boxstyle="round,pad=0,rounding_size=6",
+                                    facecolor="none", edgecolor=g.colour, linewidth=1))
+        ax.text(g.x + 5, g.y + 12, g.title, fontsize=6.5, color=g.colour, fontweight="bold")
+    for line in lay.lines:
+        ax.add_patch(FancyArrowPatch(path=mpath(line.path), arrowstyle="-", color="#999", linewidth=0.6,
+                                     linestyle=(0, (2, 2)), alpha=0.6))
+    for bus in lay.buses:
+        colour = SYSTEM_COLOUR.get(bus.system, "#777")
+        ax.add_patch(FancyArrowPatch(path=mpath(bus.trunk), arrowstyle="-", color=colour, linewidth=1.4))
+        for br in bus.branches:
+            ax.add_patch(FancyArrowPatch(path=mpath(br.path), arrowstyle="-|>", mutation_scale=6, color=colour,
+                                         linewidth=1.6 if br.cross_channel else 0.6,
+                                         alpha=0.9 if br.cross_channel else 0.4))
+    for b in lay.boxes.values():
+        ax.add_patch(FancyBboxPatch((b.x, b.y), b.w, b.h, boxstyle="round,pad=0,rounding_size=3",
+                                    facecolor=KIND_FILL.get(b.kind, "#eee"), edgecolor="#333", linewidth=0.8,
+                                    zorder=3))
+        ax.text(b.cx, b.cy, b.caption, fontsize=6.5, ha="center", va="center", zorder=4)
+    if "fdr" in lay.boxes:
+        f = lay.boxes["fdr"]
+        ax.text(f.cx, f.y + f.h + 9, "records every bus", fontsize=5.5, ha="center", color="#555")
+    fig.savefig(path, dpi=150, bbox_inches="tight")
     plt.close(fig)
