@@ -83,6 +83,7 @@ class BusMonitor:
         self._newest_ns = 0
         self.clock_ns = 0
         self._frames: dict[str, deque] = {n: deque() for n in self.transmitters}
+        self._last_words_ns: dict[str, int] = {}
         self.words_total = dict.fromkeys(self.transmitters, 0)
         self.faults: dict[str, dict[str, dict]] = {}     # unit -> spec -> event of the active faults
         self.fault_events: list[dict] = []
@@ -104,6 +105,8 @@ class BusMonitor:
         self.shared.accept(msg)
         q = self._frames[msg.source]
         q.append((t, len(msg.payload)))
+        if msg.payload:                # a silenced transmitter still sends empty frames
+            self._last_words_ns[msg.source] = t
         self.words_total[msg.source] += len(msg.payload)
         if t > self._newest_ns:
             self._newest_ns = t
@@ -125,8 +128,7 @@ class BusMonitor:
         by a few frames, a busy bridge takes them in bursts); against the median a bus is
         silent only when it has really stopped, not when another bus came in first."""
         newest = self._newest_ns
-        recent = sorted(t.last_rx_ns for t in self.shared.buses.values()
-                        if t.last_rx_ns is not None and newest - t.last_rx_ns < 2e9)
+        recent = sorted(t for t in self._last_words_ns.values() if newest - t < 2e9)
         self.now_ns = recent[len(recent) // 2] if recent else newest
 
     def fault_event(self, event: dict) -> None:
@@ -144,9 +146,10 @@ class BusMonitor:
         table = self.shared.buses[bus]
         q = self._frames[bus]
         rate = sum(n for t, n in q if t > self.now_ns - RATE_WINDOW_S * 1e9) / RATE_WINDOW_S
-        if table.last_rx_ns is None:
-            return {"state": "none", "rate_wps": 0.0, "age_s": None, "words": 0}
-        age = self.now_ns - table.last_rx_ns
+        last = self._last_words_ns.get(bus)
+        if last is None:
+            return {"state": "none", "rate_wps": 0.0, "age_s": None, "words": 0, "faults": sorted(self.faults.get(bus, {}))}
+        age = self.now_ns - last
         worst = Status.NORMAL
         stale = ncd = 0
         windows = self.stale_after_ns[bus]
