@@ -158,6 +158,7 @@ PROVIDED = [
     ("gpws_node.bench", "bench_steps"),
     ("xpdr_node.bench", "bench_frames"),
     ("avionics_cli.fasttime_bench", "bench_flight_speedup"),
+    ("view_node.bench", "bench_bridge"),
 ]
 
 
