@@ -99,7 +99,6 @@ class ReplaySource:
             self.monitor.deliver(Message(self.bus_ids[cid], m.frame, m.payload))
         self.monitor.clock(int(t_s * 1e9))
         self.t_s = t_s
-        self.newest_frame_wall = time.time()
 
     def tick(self) -> None:
         now = time.monotonic()

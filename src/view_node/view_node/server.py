@@ -116,7 +116,11 @@ def make_app(source, layout_svg: str, layout_json: dict, period_s: float = UPDAT
             stats["clients"] -= 1
         return ws
 
+    async def favicon(_request):
+        return web.Response(status=204)
+
     app.router.add_get("/", index)
+    app.router.add_get("/favicon.ico", favicon)
     app.router.add_get("/api/layout.svg", layout_svg_h)
     app.router.add_get("/api/layout.json", layout_json_h)
     app.router.add_post("/api/fault", fault_h)
