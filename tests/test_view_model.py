@@ -231,3 +231,13 @@ def test_replay_seeks_to_the_recorded_words_and_refuses_faults():
     src.tick()
     assert src.t_s == pytest.approx(40.0, abs=0.5) and src.monitor.cockpit()["pfd"]["altitude_ft"] > alt10 + 200
     assert src.inject("irs_l:kill@now")["ok"] is False
+
+
+def test_the_view_command_refuses_what_it_cannot_show():
+    def run(*args):
+        return subprocess.run([str(ROOT / "avionics"), *args], capture_output=True, text=True, timeout=300, cwd=ROOT)
+
+    r = run("view", "/nonexistent/rec.mcap")
+    assert r.returncode == 2 and "no such recording" in r.stderr
+    r = run("fly", "--engine", "fasttime", "--view", "--duration", "1s")
+    assert r.returncode == 2 and "--view needs the ROS engine" in r.stderr
