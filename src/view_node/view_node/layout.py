@@ -3,7 +3,8 @@
 Pure geometry from the wiring table (no ROS, no drawing library): :func:`layout` places
 every unit in its system's group (redundant units side by side: the three IRSs, ADCs,
 FCCs, one above the other in their group), groups in columns from the sensors on the left to alerting and recording on the
-right, and routes each bus as one arrow from its transmitter that forks to its readers
+right, and routes each bus as one arrow from its transmitter that forks once per reader
+group and then to each reader
 (the recorder, which reads every bus, is drawn once as "every bus"). The FCCs'
 cross-channel links are drawn as arcs on the left of the three channels. :func:`svg` renders it (the
 browser page colours the same element ids live); ``avionics_cli.graph`` renders it to
@@ -188,12 +189,12 @@ def layout(wiring) -> Layout:
         for b in boxes.values():
             if cols[b.system] == c:
                 b.y += dy
-    buses = _route_buses(wiring, boxes, cols, col_x, col_w)
+    buses = _route_buses(wiring, boxes, groups, cols, col_x, col_w)
     lines = _route_lines(wiring, boxes)
     return Layout(width, height, groups, boxes, buses, lines)
 
 
-def _route_buses(wiring, boxes, cols, col_x, col_w) -> list[Bus]:
+def _route_buses(wiring, boxes, groups, cols, col_x, col_w) -> list[Bus]:
     recorder = wiring.recorder.name if wiring.recorder else None
     transmitters = [u for u in wiring.units.values() if u.transmits_a429 and u.name in boxes]
     # each bus gets its own lane in the gap right of its column
@@ -206,6 +207,7 @@ def _route_buses(wiring, boxes, cols, col_x, col_w) -> list[Bus]:
         for i, n in enumerate(names):
             lane_x[n] = col_x[c] + col_w[c] + 10 + (LANE_W - 20) * (i + 1) / (len(names) + 1)
     out = []
+    group_of = {g.system: g for g in groups}
     for u in transmitters:
         t = boxes[u.name]
         readers: dict[str, list[str]] = {}
@@ -229,15 +231,23 @@ def _route_buses(wiring, boxes, cols, col_x, col_w) -> list[Bus]:
                 bulge = 14 + 10 * abs(b.cy - t.cy) / BOX_H
                 up = 4 if b.cy > t.cy else -4
                 path = [("M", t.x, t.cy + up), ("C", t.x - bulge, t.cy + up, b.x - bulge, b.cy - up, b.x, b.cy - up)]
-            elif b.x > lx:
-                # forward: from the lane into the reader's left side
-                d = max(30.0, (b.x - lx) * 0.45)
-                path = [("M", lx, t.cy), ("C", lx + d, t.cy, b.x - d, b.cy, b.x, b.cy)]
             else:
-                # backward: from the lane round to the reader's right side
-                d = 40.0 + abs(b.cy - t.cy) * 0.15
-                ex = b.x + b.w
-                path = [("M", lx, t.cy), ("C", lx + d, t.cy, ex + d + 20, b.cy, ex, b.cy)]
+                # the readers of one group share one curve to the group's side, then fork:
+                # forward into the readers' left sides, backward round to their right sides
+                g = group_of[b.system]
+                mates = [boxes[r] for r in readers if boxes[r].system == b.system
+                         and not (boxes[r].equipment == t.equipment and "cross_channel" in readers[r])]
+                ey = sum(m.cy for m in mates) / len(mates)
+                if b.x > lx:
+                    ex = g.x - 6
+                    d = max(30.0, (ex - lx) * 0.45)
+                    path = [("M", lx, t.cy), ("C", lx + d, t.cy, ex - d, ey, ex, ey),
+                            ("C", ex + 8, ey, b.x - 8, b.cy, b.x, b.cy)]
+                else:
+                    ex = g.x + g.w + 6
+                    d = 40.0 + abs(ey - t.cy) * 0.15
+                    path = [("M", lx, t.cy), ("C", lx + d, t.cy, ex + d + 20, ey, ex, ey),
+                            ("C", ex - 4, ey, b.x + b.w + 8, b.cy, b.x + b.w, b.cy)]
             bus.branches.append(Branch(reader, ports, path, xchan))
         out.append(bus)
     return out
