@@ -83,3 +83,15 @@ def test_layout_as_dict_is_json(lay):
 
     d = json.loads(json.dumps(lay.as_dict()))
     assert set(d["boxes"]) == set(lay.boxes) and len(d["buses"]) == len(lay.buses)
+
+
+def test_the_readers_in_one_group_share_one_curve_then_fork(lay):
+    for bus in lay.buses:
+        by_group = {}
+        for br in bus.branches:
+            if not br.cross_channel:
+                by_group.setdefault(lay.boxes[br.reader].system, set()).add(br.path[1])
+        assert all(len(curves) == 1 for curves in by_group.values()), bus.bus
+    irs_l = next(b for b in lay.buses if b.bus == "irs_l")
+    fcc = [br for br in irs_l.branches if br.reader.startswith("fcc_")]
+    assert len(fcc) == 3 and len({br.path[-1][-2:] for br in fcc}) == 3    # then one end per reader
