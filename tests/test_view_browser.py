@@ -120,6 +120,7 @@ def session(tmp_path_factory):
                                        and "failed", 15, "adc_2's bus failed")
             obs["adc_2_active"] = page.inner_text("#unit-health")
             _wait(lambda: sim() > KILL_AT_S + 4.0, 60, "past the kill")
+            obs["view_cpu"] = _view_cpu_share(int(mode.rsplit(" ", 1)[1]))
             obs["irs_c_state"] = page.get_attribute("#bus-irs_c", "data-state")
             obs["irs_c_stroke"] = page.get_attribute("#bus-irs_c", "stroke")
             obs["irs_l_state"] = page.get_attribute("#bus-irs_l", "data-state")
@@ -135,6 +136,27 @@ def session(tmp_path_factory):
             proc.send_signal(signal.SIGINT)
             proc.wait(timeout=60)
     return obs
+
+
+def _view_cpu_share(domain: int, window_s: float = 5.0):
+    """The view process's CPU share over a few seconds of the flight (a figure for the
+    report, printed, not asserted), from /proc."""
+    want = f"avionics_cli view --domain-id {domain} "
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            cmd = open(f"/proc/{pid}/cmdline", "rb").read().replace(b"\0", b" ").decode()
+        except OSError:
+            continue
+        if want in cmd:
+            def cpu():
+                fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+                return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+            c0, t0 = cpu(), time.monotonic()
+            time.sleep(window_s)
+            share = (cpu() - c0) / (time.monotonic() - t0)
+            print(f"view process {pid}: {100 * share:.1f} % of a core over {window_s:g} s")
+            return share
+    return None
 
 
 def _series(rec, bus, label_name):
