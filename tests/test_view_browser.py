@@ -118,7 +118,9 @@ def session(tmp_path_factory):
                                      and page.inner_text("#fault-result"), 20, "the request")
             obs["adc_2_state"] = _wait(lambda: page.get_attribute("#bus-adc_2", "data-state") == "failed"
                                        and "failed", 15, "adc_2's bus failed")
-            obs["adc_2_active"] = page.inner_text("#unit-health")
+            spec = obs["requested"].split()[1]
+            obs["adc_2_active"] = _wait(lambda: spec in page.inner_text("#unit-health")
+                                        and page.inner_text("#unit-health"), 10, "the fault event on the page")
             _wait(lambda: sim() > KILL_AT_S + 4.0, 60, "past the kill")
             obs["view_cpu"] = _view_cpu_share(int(mode.rsplit(" ", 1)[1]))
             obs["irs_c_state"] = page.get_attribute("#bus-irs_c", "data-state")
@@ -198,12 +200,12 @@ def test_pfd_altitude_and_nd_position_are_the_bus_words_within_one_second(sessio
         return {fmt(v) for ts, v in series if t - 1.0 <= ts <= t + 0.1}
 
     for t_flight, t_page, alt_s, lat_s, lon_s in session["samples"]:
-        assert 0.0 <= t_flight - t_page <= 1.0, (t_flight, t_page)        # at 1x: 1 s of wall time
+        # at 1x, 1 s of wall time; this test hears /clock a little later than the view may
+        assert -0.2 <= t_flight - t_page <= 1.0, (t_flight, t_page)
         assert alt_s in sent_within_1s(alt, t_flight, lambda v: f"{v:.0f}"), (t_flight, alt_s)
         assert lat_s in sent_within_1s(lat, t_flight, lambda v: f"{v:.5f}"), (t_flight, lat_s)
         assert lon_s in sent_within_1s(lon, t_flight, lambda v: f"{v:.5f}"), (t_flight, lon_s)
-    alts = [float(s[2]) for s in session["samples"]]
-    assert max(alts) - min(alts) > 100      # it climbed: the numbers moved with the bus
+    assert len({s[3] for s in session["samples"]}) > 5    # the take-off roll: the position moved with the bus
 
 
 def test_a_killed_irs_turns_its_bus_red(session):
