@@ -57,12 +57,14 @@ class ReplaySource:
 
     def _sample_trail(self) -> list[tuple]:
         """The ND's own-ship track from the whole recording (the FMC's position words)."""
-        probe = BusMonitor(self.wiring)
-        ids = [cid for cid, name in self.bus_ids.items() if name in ("fmc_l", "fmc_r", "irs_l")]
-        for _, _, data in self.rec.iter_messages(ids):
-            m = self._from_cdr(data, False)
-            probe.deliver(m)
-        return probe.trail
+        for names in (("fmc_l", "fmc_r"), ("irs_l", "irs_c", "irs_r")):   # the IRSs only without FMC words
+            probe = BusMonitor(self.wiring)
+            ids = [cid for cid, name in self.bus_ids.items() if name in names]
+            for _, _, data in self.rec.iter_messages(ids):
+                probe.deliver(self._from_cdr(data, False))
+            if probe.trail:
+                return probe.trail
+        return []
 
     # ------------------------------------------------------------ time
     def seek(self, t_s: float) -> None:
