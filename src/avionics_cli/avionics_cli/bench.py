@@ -159,6 +159,7 @@ PROVIDED = [
     ("xpdr_node.bench", "bench_frames"),
     ("avionics_cli.fasttime_bench", "bench_flight_speedup"),
     ("avionics_cli.scenarios", "bench_scenarios"),
+    ("view_node.bench", "bench_bridge"),
 ]
 
 

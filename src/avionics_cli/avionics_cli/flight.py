@@ -64,6 +64,7 @@ class FlyOptions:
     qnh_hpa: float = 1013.25            # the true sea-level pressure
     altimeter_setting_hpa: float = 0.0  # the crew's baro setting (0: the QNH)
     start_time_utc: str = ""            # the flight's date and time (default: now)
+    view: bool = False                  # also serve the teaching view (./avionics view)
 
 
 def check_record_path(path: str, overwrite: bool = False) -> Path:
@@ -97,6 +98,25 @@ def check_record_path(path: str, overwrite: bool = False) -> Path:
     return p.resolve()
 
 
+def check_fault_specs(specs, wiring, engine: str = "ros") -> list:
+    """``--fault`` specs parsed and checked (also a fault typed into ``./avionics view``)."""
+    plant = wiring.plant
+    faults = []
+    try:
+        for spec in specs:
+            faults.append(parse_fault(spec))
+        check_faults(faults, registry.failure_kinds(wiring), registry.failure_params(wiring))
+    except FaultSpecError as exc:
+        raise FlightError(str(exc)) from None
+    for f in faults:
+        if f.level == "process" and (f.unit == plant.name or wiring.units[f.unit].equipment.hosted_by):
+            raise FlightError(f"fault {f.spec()}: {f.unit} is not a process of its own "
+                              f"(the plant hosts it); use a unit-level kind")
+        if f.level == "process" and engine == "fasttime":
+            raise FlightError(f"fault {f.spec()}: process faults need the ROS engine")
+    return faults
+
+
 def prepare(opts: FlyOptions):
     """Everything checked before a process starts: faults, aircraft, route, paths."""
     if opts.containers and (opts.single_process or opts.engine == "fasttime"):
@@ -106,19 +126,7 @@ def prepare(opts: FlyOptions):
     plant = wiring.plant
     if not registry.is_built(plant):
         raise FlightError(f"the plant ({plant.equipment.package}) is not built; run `make setup`")
-    faults = []
-    try:
-        for spec in opts.faults:
-            faults.append(parse_fault(spec))
-        check_faults(faults, registry.failure_kinds(wiring), registry.failure_params(wiring))
-    except FaultSpecError as exc:
-        raise FlightError(str(exc)) from None
-    for f in faults:
-        if f.level == "process" and (f.unit == plant.name or wiring.units[f.unit].equipment.hosted_by):
-            raise FlightError(f"fault {f.spec()}: {f.unit} is not a process of its own "
-                              f"(the plant hosts it); use a unit-level kind")
-        if f.level == "process" and opts.engine == "fasttime":
-            raise FlightError(f"fault {f.spec()}: process faults need the ROS engine")
+    faults = check_fault_specs(opts.faults, wiring, opts.engine)
     plant_core = registry.core_module(plant)
     check = getattr(plant_core, "check_flight", None)
     if check is not None:
@@ -316,6 +324,8 @@ def format_status(s: dict) -> str:
 def run_fly(opts: FlyOptions, out=sys.stdout) -> int:
     """Flies; 0 when the flight ended (or flew the --duration asked for), 1 when not."""
     wiring, faults, record = prepare(opts)
+    if opts.view and opts.engine == "fasttime":
+        raise FlightError("--view needs the ROS engine (the view listens to the graph's buses)")
     if opts.engine == "fasttime":
         from .fasttime import run_fasttime
 
@@ -358,12 +368,22 @@ def run_ros(opts: FlyOptions, wiring, faults, record: str) -> dict:
             print(f"flight: not built yet (their buses stay silent): {', '.join(missing)}", file=sys.stderr)
     os.environ["ROS_DOMAIN_ID"] = str(domain)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    if opts.single_process:
-        summary = _single_process(wiring, units, params, params_file, status, fault_log)
-    else:
-        containers = side_containers(wiring, units) if opts.containers == "sides" else None
-        summary = _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log,
-                                 containers)
+    view = None
+    if opts.view:
+        from .view_cli import ViewProcess
+
+        view = ViewProcess(domain)
+        print(f"view: {view.url}", flush=True)
+    try:
+        if opts.single_process:
+            summary = _single_process(wiring, units, params, params_file, status, fault_log)
+        else:
+            containers = side_containers(wiring, units) if opts.containers == "sides" else None
+            summary = _multi_process(wiring, units, params_file, run_dir, process_faults, status, domain, fault_log,
+                                     containers)
+    finally:
+        if view is not None:
+            view.stop()
     status.end()
     summary.setdefault("completed", False)
     summary["engine"] = ("ros-single-process" if opts.single_process
@@ -409,7 +429,7 @@ class _Monitor:
         from rosgraph_msgs.msg import Clock
         from std_msgs.msg import String
 
-        from avionics_ros.messages import CLOCK_QOS, CLOCK_TOPIC, FAULT_TOPIC, STATUS_TOPIC
+        from avionics_ros.messages import CLOCK_QOS, CLOCK_TOPIC, FAULT_REQUEST_TOPIC, FAULT_TOPIC, STATUS_TOPIC
 
         self.node = rclpy.create_node("avionics_launcher")
         self.time_s = 0.0
@@ -421,6 +441,17 @@ class _Monitor:
         self.node.create_subscription(String, FAULT_TOPIC, self._on_fault, 100)
         self._fault_pub = self.node.create_publisher(String, FAULT_TOPIC, 100)
         self._String = String
+        # process faults requested during the flight (./avionics view): the launcher acts on them
+        self.process_requests: list = []
+        self.node.create_subscription(String, FAULT_REQUEST_TOPIC, self._on_fault_request, 10)
+
+    def _on_fault_request(self, msg) -> None:
+        try:
+            f = parse_fault(msg.data)
+        except FaultSpecError:
+            return
+        if f.level == "process":
+            self.process_requests.append(f)
 
     def _on_clock(self, msg) -> None:
         self.time_s = msg.clock.sec + msg.clock.nanosec * 1e-9
@@ -476,6 +507,9 @@ def _multi_process(wiring, units, params_file, run_dir, process_faults, status, 
         launcher.start_all()
         while True:
             rclpy.spin_once(monitor.node, timeout_sec=0.02)
+            if monitor.process_requests:
+                launcher.faults.pending.extend(monitor.process_requests)
+                monitor.process_requests.clear()
             launcher.act(monitor.time_s)
             for c in launcher.unexpected_exits():
                 if c.unit.name == plant:
