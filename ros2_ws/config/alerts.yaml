@@ -205,6 +205,11 @@ messages:
      condition: 'eng{n}_reverser_deployed and not on_ground', note: 'reverser unlocked in flight (level and delay: project)'}
   - {number: 44, per: engine, text: '>ENG {n} EEC MODE', level: ADVISORY, ata: 73, delay_s: 2, latching: no,
      condition: 'eng{n}_eec_fault', note: 'EEC fault or its bus lost'}
+  - {number: 140, per: engine, text: 'ENG {n} OIL QTY', level: ADVISORY, ata: 79, delay_s: 5, latching: no,
+     condition: 'eng{n}_oil_qty_colour >= 1',
+     note: 'oil quantity at or below the low level (4 qt) while the engine runs; the 747-400 shows it in magenta without a message: text, level and delay project'}
+  - {number: 144, per: engine, text: '>ENG {n} N1 IND', level: ADVISORY, ata: 77, delay_s: 2, latching: no,
+     condition: 'eng{n}_n1_fail', note: 'the EEC sends N1 with failure warning (its N1 sensor): the indication blanks; text project'}
 
   # ------------------------------------------------------------------ autoflight
   - {number: 50, text: '>AUTOTHROT DISC', level: CAUTION, ata: 22, delay_s: 0, latching: no,

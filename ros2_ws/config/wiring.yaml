@@ -55,6 +55,9 @@ equipment:
       flaps: {equipment: sfcc, labels: [flap_lever]}
       gear: {equipment: lgciu, labels: [gear_status]}
       mcp: {equipment: mcp, labels: [mcp_discrete]}
+      eicas: {equipment: eicas, labels: [eicas_status, eicas_warnings, eicas_line_1, eicas_line_2, eicas_line_3,
+                                         eicas_line_4, eicas_line_5, eicas_line_6, eicas_line_7, eicas_line_8,
+                                         eicas_line_9, eicas_line_10, eicas_line_11]}   # the upper EICAS page
 
   # sensor boxes the plant models (their buses come from the flight_model process)
   ra:
@@ -82,7 +85,7 @@ equipment:
     hosted_by: flight_model
     period_ms: 40
     transmits: {n1_actual: 40, n2_actual: 40, exhaust_gas_temperature: 40, fuel_flow: 80,
-                oil_pressure: 80, oil_temperature: 160, eec_status: 160}
+                oil_pressure: 80, oil_temperature: 160, oil_quantity: 160, eec_status: 160}
   sfcc:
     description: slat/flap control computer
     hosted_by: flight_model
@@ -205,12 +208,13 @@ equipment:
                 eicas_egt_1: 100, eicas_egt_2: 100, eicas_egt_3: 100, eicas_egt_4: 100,
                 eicas_ff_1: 100, eicas_ff_2: 100, eicas_ff_3: 100, eicas_ff_4: 100,
                 eicas_oil_press_1: 100, eicas_oil_press_2: 100, eicas_oil_press_3: 100, eicas_oil_press_4: 100,
-                eicas_oil_temp_1: 100, eicas_oil_temp_2: 100, eicas_oil_temp_3: 100, eicas_oil_temp_4: 100}
+                eicas_oil_temp_1: 100, eicas_oil_temp_2: 100, eicas_oil_temp_3: 100, eicas_oil_temp_4: 100,
+                eicas_oil_qty_1: 100, eicas_oil_qty_2: 100, eicas_oil_qty_3: 100, eicas_oil_qty_4: 100}
     inputs:
       engines:
         equipment: eec
         labels: [n1_actual, n2_actual, exhaust_gas_temperature, fuel_flow, oil_pressure,
-                 oil_temperature, eec_status]
+                 oil_temperature, oil_quantity, eec_status]
         select: each
       inertial: {equipment: irs, labels: [irs_discrete, pitch_angle], select: each}
       air_data:
@@ -295,6 +299,7 @@ units:
       flaps: [sfcc_1]
       gear: [lgciu_1]
       mcp: [mcp_1]
+      eicas: [eicas]
   ra_1: {equipment: ra, sdi: 1}
   ra_2: {equipment: ra, sdi: 2}
   ra_3: {equipment: ra, sdi: 3}

@@ -17,6 +17,7 @@
   <exec_depend>avionics_common</exec_depend>
   <exec_depend>avionics_ros</exec_depend>
   <exec_depend>navdata</exec_depend>
+  <exec_depend>eicas_node</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -55,13 +55,14 @@ FAILURE_KINDS = {
 FAILURE_PARAMS: dict = {}   # no kind takes parameters (but for=)
 
 PSI = UNITS["psi"][0]         # Pa per psi
+QT = UNITS["qt"][0]           # m3 per US quart
 V1_PITCH_DEG = 5.0            # AMM via reference: pitch > 5 deg stands for V1 when CAS or V1 is invalid
 LINES_MAX = 11
 
 LINE_LABELS = tuple(f"eicas_line_{i}" for i in range(1, LINES_MAX + 1))
 # engine label stem -> (ENGINE_PARAMS key, SI -> display factor, offset) for the bus values
 ENGINE_LABELS = {"n1": "n1_pct", "n2": "n2_pct", "egt": "egt_c", "ff": "ff_kg_h", "oil_press": "oil_press_psi",
-                 "oil_temp": "oil_temp_c"}
+                 "oil_temp": "oil_temp_c", "oil_qty": "oil_qty_qt"}
 LABELS = (("eicas_warnings", "eicas_cautions", "eicas_status", "eicas_status_entry", "eicas_status_time")
           + LINE_LABELS + tuple(f"eicas_{stem}_{n}" for stem in ENGINE_LABELS for n in ENGINES))
 STATUS_ENTRIES_MAX = 31
@@ -231,20 +232,24 @@ class EicasCore:
             v = _source(port, unit)
             n1, n2 = _value(v, "n1_actual"), _value(v, "n2_actual")
             egt, ff = _value(v, "exhaust_gas_temperature"), _value(v, "fuel_flow")
-            op, ot = _value(v, "oil_pressure"), _value(v, "oil_temperature")
-            self.si_values[n - 1] = {"n1": n1, "n2": n2, "egt": egt, "ff": ff, "oil_press": op, "oil_temp": ot}
+            op, ot, oq = _value(v, "oil_pressure"), _value(v, "oil_temperature"), _value(v, "oil_quantity")
+            self.si_values[n - 1] = {"n1": n1, "n2": n2, "egt": egt, "ff": ff, "oil_press": op, "oil_temp": ot,
+                                     "oil_qty": oq}
             s[f"eng{n}_n1_pct"] = _scaled(n1, 100.0)
             s[f"eng{n}_n2_pct"] = _scaled(n2, 100.0)
             s[f"eng{n}_egt_c"] = _scaled(egt, 1.0, -273.15)
             s[f"eng{n}_ff_kg_h"] = _scaled(ff, 3600.0)
             s[f"eng{n}_oil_press_psi"] = _scaled(op, 1.0 / PSI)
             s[f"eng{n}_oil_temp_c"] = _scaled(ot, 1.0, -273.15)
-            s[f"eng{n}_oil_qty_qt"] = None
+            s[f"eng{n}_oil_qty_qt"] = _scaled(oq, 1.0 / QT)
             s[f"eng{n}_vib_units"] = None
             r = _reading(v, "eec_status")
             st = r.value if r is not None and r.ok else None
             for key in ("running", "starting", "flameout", "fire", "reverser_deployed"):
                 s[f"eng{n}_{key}"] = _field(st, key)
+            r1 = _reading(v, "n1_actual")
+            s[f"eng{n}_n1_fail"] = None if st is None or r1 is None else r1.status in (
+                Status.FAILURE_WARNING, Status.NO_COMPUTED_DATA)
             lost = self._lost(unit, r)
             fault = _field(st, "fault")
             s[f"eng{n}_eec_fault"] = True if (lost or fault) else (None if lost is None and fault is None else False)

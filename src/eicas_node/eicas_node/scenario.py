@@ -20,7 +20,7 @@ def _engines(s: dict, n1, n2, egt, ff, oil_p, oil_t, lever, running=True, starti
                   f"eng{n}_oil_press_psi": oil_p, f"eng{n}_oil_temp_c": oil_t, f"eng{n}_oil_qty_qt": 18.0,
                   f"eng{n}_vib_units": 0.8, f"eng{n}_running": running, f"eng{n}_starting": starting,
                   f"eng{n}_flameout": False, f"eng{n}_fire": False, f"eng{n}_reverser_deployed": False,
-                  f"eng{n}_eec_fault": False, f"eng{n}_fuel_cutoff": not (running or starting),
+                  f"eng{n}_eec_fault": False, f"eng{n}_n1_fail": False, f"eng{n}_fuel_cutoff": not (running or starting),
                   f"eng{n}_lever_pct": lever})
     s["eng_run_count"] = sum(not s[f"eng{n}_fuel_cutoff"] for n in ENGINES)
     s["eng_starting_any"] = any(s[f"eng{n}_starting"] for n in ENGINES)
@@ -87,7 +87,7 @@ def nominal_flight(dt: float = 0.1):
     cruise, descent, an autoland with LAND 3 and the roll-out to 60 kt."""
     t = 0.0
     end = 1900.0
-    t_to, t_v1, t_rot, t_lof = 200.0, 260.0, 264.0, 268.0
+    t_to, t_rot, t_lof = 200.0, 264.0, 268.0
     t_cruise, t_descent, t_gear, t_flaps30, t_td = 600.0, 900.0, 1560.0, 1580.0, 1700.0
     while t <= end + 1e-9:
         s = ground_signals()

@@ -79,7 +79,9 @@ def _build() -> dict[str, Signal]:
         add(f"eng{n}_ff_kg_h", NUMBER, f"engine {n} fuel flow, kg/h", f"{eec}.fuel_flow")
         add(f"eng{n}_oil_press_psi", NUMBER, f"engine {n} oil pressure, psi", f"{eec}.oil_pressure")
         add(f"eng{n}_oil_temp_c", NUMBER, f"engine {n} oil temperature, deg C", f"{eec}.oil_temperature")
-        add(f"eng{n}_oil_qty_qt", NUMBER, f"engine {n} oil quantity, US quarts", "none yet (no EEC label)")
+        add(f"eng{n}_oil_qty_qt", NUMBER, f"engine {n} oil quantity, US quarts", f"{eec}.oil_quantity")
+        add(f"eng{n}_n1_fail", BOOL, f"engine {n}: the EEC sends N1 with failure warning or no computed data "
+            "(its status word valid: the N1 sensor, not the EEC)", f"{eec}.n1_actual SSM | derived")
         add(f"eng{n}_vib_units", NUMBER, f"engine {n} vibration, units", "none yet (no EEC label)")
         for p in ENGINE_PARAMS:
             add(f"eng{n}_{p.rsplit('_', 1)[0]}_colour", NUMBER,

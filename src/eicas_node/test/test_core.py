@@ -5,7 +5,7 @@ import math
 import types
 
 import pytest
-from eicas_testing import DEG, FT, KT, World, bed_with, current_wiring, proposed_wiring, table
+from eicas_testing import DEG, FT, KT, World, bed_with, proposed_wiring, table
 
 from avionics_bus.a429 import Status
 from avionics_bus.failures import Failure

@@ -32,6 +32,8 @@ DRIVERS = [
     (r"ENG_(?P<n>\d)_EGT", "cruise", {"eng{n}_egt_colour": 2}, {"eng{n}_egt_colour": 1}),
     (r"ENG_(?P<n>\d)_REVERSER", "cruise", {"eng{n}_reverser_deployed": True}, {"eng{n}_reverser_deployed": False}),
     (r"ENG_(?P<n>\d)_EEC_MODE", "cruise", {"eng{n}_eec_fault": True}, {"eng{n}_eec_fault": False}),
+    (r"ENG_(?P<n>\d)_OIL_QTY", "cruise", {"eng{n}_oil_qty_colour": 1}, {"eng{n}_oil_qty_colour": 0}),
+    (r"ENG_(?P<n>\d)_N1_IND", "cruise", {"eng{n}_n1_fail": True}, {"eng{n}_n1_fail": False}),
     (r"AUTOTHROT_DISC", "cruise", {"autothrottle_disconnected": True}, {"autothrottle_disconnected": False}),
     (r"AUTOPILOT", "cruise", {"ap_vertical_mode": 0}, {"ap_vertical_mode": 3}),
     (r"NO_AUTOLAND", "cruise", {"autoland_status": 1}, {"autoland_status": 3}),

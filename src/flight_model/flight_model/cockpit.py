@@ -39,6 +39,10 @@ class Cockpit:
     fmas: list = field(default_factory=list)  # per FCC channel that sends one: (channel_valid, FMA fields)
     fcc_valid: int = 0                        # channels that assert channel_valid
     isolated: set = field(default_factory=set)   # channel letters a valid FCC reports isolated (l, c, r)
+    eicas_lines: list | None = None           # the upper EICAS page: (message number, level code) per line shown
+    eicas_pages: int = 0                      # pages of messages (the page word's count)
+    master_warning: bool = False              # the master WARNING / CAUTION lights
+    master_caution: bool = False
 
     # ------------------------------------------------------------------ derived
     @property
@@ -135,4 +139,25 @@ def read_cockpit(inputs) -> Cockpit:
         c.gear = inputs["gear"].value("gear_status")
     if "mcp" in inputs:
         c.mcp = inputs["mcp"].value("mcp_discrete")
+    if "eicas" in inputs:
+        _eicas(inputs["eicas"], c)
     return c
+
+
+LINE_LABELS = tuple(f"eicas_line_{i}" for i in range(1, 12))
+
+
+def _eicas(view, c: Cockpit) -> None:
+    """The upper EICAS page: the message lines (number and level) and the master lights;
+    ``eicas_lines`` stays None without the EICAS status word (a blank display)."""
+    status = view.value("eicas_status")
+    if status is None:
+        return
+    c.master_warning, c.master_caution = bool(status.get("master_warning")), bool(status.get("master_caution"))
+    c.eicas_pages = int(status.get("pages", 0))
+    lines = []
+    for name in LINE_LABELS:
+        w = view.value(name)
+        if w and w.get("message"):
+            lines.append((int(w["message"]), int(w.get("level", 0))))
+    c.eicas_lines = lines

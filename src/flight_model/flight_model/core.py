@@ -16,9 +16,11 @@ scripted pilot on the true state, from where the aircraft is.
 
 Phases (status line, summary) come from the avionics' words on the plant's ports
 (``phases.py``), never from the crew. The summary lists who flew when (``flown_by``)
-and the alerts with their level and phase; a crew's normal action (the autopilot
-disconnect after the roll-out) goes to ``normal_alerts``, so that a nominal flight has
-``alerts == []``.
+and the alerts: the messages the EICAS shows on its upper page (its line words on the
+plant's ``eicas`` port, as the crew reads them), each with its level, phase, onset and
+end; a crew's normal action (the autopilot disconnect after the roll-out) goes to
+``normal_alerts``, so that a nominal flight has ``alerts == []``. The status line shows
+the messages on the page now.
 """
 from __future__ import annotations
 
@@ -26,9 +28,11 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from avionics_bus.a429 import Status
+from avionics_bus.failures import Param
 from avionics_bus.plant_runner import PlantOutputs
-from avionics_bus.runner import Channels
-from avionics_bus.units import KT
+from avionics_bus.runner import Channels, Out
+from avionics_bus.units import KT, UNITS
 from avionics_common import atmosphere as atm
 from avionics_common.aircraft import load_aircraft
 from avionics_common.winds import ConstantWind, NoWind
@@ -60,14 +64,23 @@ FAILURE_KINDS: dict[str, str] = {}
 HOSTED_FAILURE_KINDS = {
     "eec": {"flameout": "the engine flames out (thrust to windmilling)",
             "fire": "engine fire: the engine runs on until shut down; the fire flag is set",
-            "shutdown": "the engine is shut down"},
+            "shutdown": "the engine is shut down",
+            "oil_leak": "oil leak: oil quantity, then oil pressure fall over minutes; the engine seizes without oil",
+            "egt_overtemp": "the turbine runs hot: EGT above its normal value (over the red line)",
+            "n1_sensor": "the N1 sensor fails: the EEC sends N1 with failure warning"},
     "ra": {"total": "the radio altimeter sends no computed data"},
     "ils": {"total": "the ILS receiver sends no computed data"},
     "dme": {"total": "the DME sends no computed data"},
     "vor": {"total": "the VOR receiver sends no computed data"},
     "bcu": {"autobrake_fault": "the autobrake is inoperative (it disarms; the crew brakes with the pedals)"},
 }
+HOSTED_FAILURE_PARAMS = {
+    "eec": {"oil_leak": {"rate_qt_per_min": Param("oil lost per minute (default 1.5)", low=0.01, high=100.0,
+                                                  unit="qt/min")},
+            "egt_overtemp": {"delta_c": Param("EGT above normal (default 250)", low=1.0, high=1000.0, unit="C")}},
+}
 IRU_SIDES = ("l", "c", "r")
+US_QUART_M3 = UNITS["qt"][0]
 
 
 class _Everything:
@@ -82,7 +95,7 @@ AT_REST_M_S = 0.1               # the flight ends when the aircraft is at rest a
 REST_WITHOUT_FMC_S = 60.0       # ... and the FMC says done (or it has stood this long without that)
 CREW_SCAN_FRAMES = 5            # the crew scans the displays (and acts) every 100 ms
 NORMAL_DISCONNECT_S = 2.0       # a disconnect warning this soon after the crew's disconnect press is the crew's
-ALERT_LEVELS = {"AP DISCONNECT": "warning", "CREW TAKEOVER": "warning", "ISOLATED": "caution"}
+NORMAL_AFTER_DISCONNECT = ("AUTOPILOT_DISC", "AUTOTHROT_DISC", "AUTOPILOT", "NO_AUTOLAND", "NO_LAND_3")
 
 
 def check_flight(aircraft: str, route: str, cruise_altitude_ft: float = 0.0, zfw_kg: float = 0.0,
@@ -104,6 +117,13 @@ def check_flight(aircraft: str, route: str, cruise_altitude_ft: float = 0.0, zfw
                          f"{perf.masses.mtow:.0f} kg")
     if fuel_kg:
         load_fuel(perf, fuel_kg)
+
+
+def _eicas_messages() -> dict[int, tuple[str, str, str]]:
+    """The EICAS message table as its display shows it: number -> (id, text, level)."""
+    from eicas_node.alert_table import load_table
+
+    return {m.number: (m.id, m.text, m.level) for m in load_table().messages}
 
 
 def make_plant(params) -> "Plant":
@@ -224,7 +244,8 @@ class Plant:
         # the cockpit's panels and the crew
         self.mcp = Mcp()
         self.bcu = BrakeControlUnit(load_autobrake(self.perf.type))
-        self.crew = Crew(self.perf, self.pilot, self.mcp, self.bcu)
+        self.eicas_messages = _eicas_messages()   # message number -> what the EICAS page shows
+        self.crew = Crew(self.perf, self.pilot, self.mcp, self.bcu, self.eicas_messages)
         self.state = self.dyn.reset_on_runway(self.departure, zfw + fuel, self.tanks0, flap_lever=self.crew.flap_lever)
         self.engines.reset_running(0.0, self.atmosphere.at_altitude(self.state.h_m), 0.0)
         self.engine_out = self.engines.outputs
@@ -255,18 +276,18 @@ class Plant:
         self.finished = False
         self._rest_s = 0.0
         self.max_sim_time_s = float(getattr(params, "max_sim_time_s", 0.0) or 0.0)
-        self.alerts: list[dict] = []              # abnormal alerts: {"text", "level", "phase", "time_s", "at"}
-        self.normal_alerts: list[dict] = []       # the crew's own normal actions that sound an alert
+        self.alerts: list[dict] = []              # EICAS messages: {"text", "level", "phase", "time_s", "at", "end_s"}
+        self.normal_alerts: list[dict] = []       # those that follow the crew's own normal actions
         self.fma: dict | None = None
-        self._ap_warning = False
-        self._isolated_seen: set[str] = set()
+        self._on_page: dict[int, dict] = {}       # message number -> its alert entry, while shown
         self._took_over = False
+        self._cut_off: set[int] = set()           # engines the crew has shut down
 
     # ---------------------------------------------------------------- failures
     def apply_failure(self, f) -> None:
         self.failures[(f.unit, f.kind)] = f
         if f.unit.startswith("eec_"):
-            self.engines.fail(int(f.unit.split("_")[1]) - 1, f.kind)
+            self.engines.fail(int(f.unit.split("_")[1]) - 1, f.kind, **f.params)
         for group in (self.ra, self.ils, self.dme, self.vor):
             if f.unit in group and f.kind == "total":
                 group[f.unit].failed = True
@@ -275,6 +296,8 @@ class Plant:
 
     def clear_failure(self, f) -> None:
         self.failures.pop((f.unit, f.kind), None)
+        if f.unit.startswith("eec_") and f.kind in ("oil_leak", "egt_overtemp", "n1_sensor"):
+            self.engines.clear(int(f.unit.split("_")[1]) - 1, f.kind)
         for group in (self.ra, self.ils, self.dme, self.vor):
             if f.unit in group and f.kind == "total":
                 group[f.unit].failed = False
@@ -333,9 +356,11 @@ class Plant:
                 continue
             state = e.state[i]
             units[f"eec_{i + 1}"] = {
-                "n1_actual": e.n1_pct[i] / 100.0, "n2_actual": e.n2_pct[i] / 100.0,
+                "n1_actual": e.n1_pct[i] / 100.0 if e.n1_valid[i] else Out(None, Status.FAILURE_WARNING),
+                "n2_actual": e.n2_pct[i] / 100.0,
                 "exhaust_gas_temperature": e.egt_c[i] + 273.15, "fuel_flow": e.fuel_flow_kg_s[i],
                 "oil_pressure": e.oil_pressure_psi[i] * 6894.757293168, "oil_temperature": e.oil_temperature_c[i] + 273.15,
+                "oil_quantity": e.oil_quantity_qt[i] * US_QUART_M3,
                 "eec_status": {"running": int(state == "running"), "starting": int(state == "starting"),
                                "flameout": int(state == "flameout"), "fire": int(bool(e.fire[i])),
                                "reverser_deployed": int(bool(e.reverser_deployed[i])), "fault": 0}}
@@ -411,33 +436,45 @@ class Plant:
         levers = tuple((mid(v.value(f"thrust_lever_{i + 1}") for v in channels) or 0.0) for i in range(self.engines.n))
         return pitch, roll, levers
 
-    def _alert(self, text: str, normal: bool = False) -> None:
-        t = self.state.t_s
-        level = next((lv for key, lv in ALERT_LEVELS.items() if key in text), "caution")
-        entry = {"text": text, "level": level, "phase": self.phase, "time_s": round(t, 2), "at": _clock(t)}
-        if normal:
-            entry["normal"] = True
-            self.normal_alerts.append(entry)
-        else:
-            self.alerts.append(entry)
-
-    def _annunciate(self, cockpit) -> None:
-        """The FMA word for the status line (the first valid channel's); the autopilot
-        disconnect warning any channel sends and each channel isolation a valid channel
-        reports (271; once the redundancy is lost no channel is valid, and the channels'
-        verdicts on each other are no news), as alerts.
-        A disconnect warning that follows the crew's own disconnect press on the MCP within
-        ``NORMAL_DISCONNECT_S`` is the crew's normal action (``normal_alerts``)."""
-        self.fma = cockpit.fma
-        warning = cockpit.ap_disconnect_warning
-        if warning and not self._ap_warning:
+    def _eicas_alerts(self, cockpit) -> None:
+        """The alerts as the crew sees them: each message that comes onto the EICAS page
+        (warnings, cautions, advisories; memos are no alerts) opens an entry with its level
+        and phase, and ``end_s`` is set when it leaves the page (not while the page has
+        more pages than the one shown: a message on another page has not cleared).
+        An autoflight message that follows the crew's own disconnect press on the MCP
+        within ``NORMAL_DISCONNECT_S`` is the crew's normal action (``normal_alerts``)."""
+        if cockpit.eicas_lines is None:
+            return                               # no EICAS words: nothing to tell
+        t = cockpit.t_s
+        shown = {}
+        for number, _ in cockpit.eicas_lines:
+            m = self.eicas_messages.get(number)
+            if m is not None and m[2] != "MEMO":
+                shown[number] = m
+        if cockpit.eicas_pages <= 1:
+            for number in [n for n in self._on_page if n not in shown]:
+                self._on_page.pop(number)["end_s"] = round(t, 2)
+        for number, (msg_id, text, level) in shown.items():
+            if number in self._on_page:
+                continue
             pressed = self.mcp.last_press("ap_disconnect")
-            normal = pressed is not None and 0.0 <= cockpit.t_s - pressed <= NORMAL_DISCONNECT_S
-            self._alert("AP DISCONNECT", normal=normal)
-        self._ap_warning = warning
-        for side in sorted(cockpit.isolated - self._isolated_seen):
-            self._isolated_seen.add(side)
-            self._alert(f"FCC-{side.upper()} ISOLATED")
+            normal = (msg_id in NORMAL_AFTER_DISCONNECT and pressed is not None
+                      and 0.0 <= t - pressed <= NORMAL_DISCONNECT_S)
+            entry = {"text": text, "level": level, "phase": self.phase, "time_s": round(t, 2), "at": _clock(t),
+                     "end_s": None}
+            if normal:
+                entry["normal"] = True
+                self.normal_alerts.append(entry)
+            else:
+                self.alerts.append(entry)
+            self._on_page[number] = entry
+
+    def _crew_engine_actions(self) -> None:
+        """The crew's fuel control switches: an engine the crew has cut off is shut down
+        (for a fire, the fire switch too: the bottle puts the fire out)."""
+        for n in sorted(self.crew.fuel_cutoff - self._cut_off):
+            self._cut_off.add(n)
+            self.engines.fail(n - 1, "shutdown")
 
     def _irs_aligned(self, inputs) -> bool:
         """Every IRS that transmits says NAV (silent or stale ones do not hold the flight)."""
@@ -502,8 +539,10 @@ class Plant:
         voted = self._vote(inputs)
         crew = self.crew
         if scan:
-            self._annunciate(cockpit)             # the warnings first: the crew acts on them
+            self.fma = cockpit.fma                # the status line's FMA: the first valid channel's
+            self._eicas_alerts(cockpit)
             crew.step(cockpit, voted is not None)
+            self._crew_engine_actions()
             self._tune_ils(crew.ils)
         n = self.engines.n
         if crew.flying:
@@ -513,7 +552,6 @@ class Plant:
                 if self.bcu.selector != OFF and s.on_ground and s.touchdown is None:
                     self.bcu.select(OFF)          # a manual take-off: the crew brakes with the pedals
                 self.bcu.parking_brake = False
-                self._alert("CREW TAKEOVER")
             hand = self.pilot.controls(s, air, dt)
             crew.follow_hand_flying(hand.flap_lever, hand.gear_down, hand.speedbrake, hand.brakes)
             pitch, roll, levers = hand.pitch_attitude_cmd_rad, hand.bank_cmd_rad, tuple(hand.thrust_lever)
@@ -552,7 +590,7 @@ class Plant:
                 "altitude_ft": atm.pressure_altitude_from_static(s.pressure_pa) / FT,
                 "cas_kt": s.cas_m_s / KT, "mach": s.mach, "vertical_speed_fpm": -s.v_down_m_s / FT * 60,
                 "fuel_kg": s.fuel_kg, "modes": "MANUAL (crew)" if self.flown_by == "crew" else "", "fma": self.fma,
-                "alerts": [f"{a['text']} {a['at']}" for a in self.alerts + self.normal_alerts],
+                "alerts": [f"{a['text']} {a['at']}" for a in self._on_page.values()],
                 "lat": math.degrees(s.lat_rad), "lon": math.degrees(s.lon_rad)}
 
     def summary(self) -> dict:

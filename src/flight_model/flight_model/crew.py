@@ -35,6 +35,12 @@ VS1G, VFE per detent, VLO):
   forward idle below; the autopilot disconnected at taxi speed (20 kt ground speed);
   parking brake set and autobrake OFF at the stop (under ``STOPPED_GROUND_SPEED``).
 
+Engine drills, from the EICAS page (the message lines on the plant's ``eicas`` port):
+FIRE ENG n for ``ENGINE_DRILL_S`` (the memory items: thrust lever, fuel control switch
+CUTOFF, fire switch pulled and rotated), ENG n OIL PRESS or ENG n EGT for
+``ENGINE_DRILL_S`` (the checklist: fuel control switch CUTOFF): the crew cuts the engine
+off (``fuel_cutoff``; the plant shuts it down) and flies on with the others.
+
 The crew scans the displays every 100 ms (``core.CREW_SCAN_FRAMES``). Flying by hand it
 works no procedure of its own: the hand-flying pilot has the levers (the ILS tuning goes
 on, and the pedals are the pilot's when the autobrake is not armed).
@@ -70,6 +76,7 @@ REVERSE_IDLE_CAS = 30 * KT
 REVERSE_IDLE_LEVER = -0.1
 AP_OFF_GROUND_SPEED = 20 * KT         # taxi speed: the roll-out guidance is done
 STOPPED_GROUND_SPEED = 3 * KT        # the IRS reads a knot or two at rest (its velocity error)
+ENGINE_DRILL_S = {"FIRE_ENG_{n}": 10.0, "ENG_{n}_OIL_PRESS": 20.0, "ENG_{n}_EGT": 20.0}   # shown this long
 LANDING_DECEL_M_S2 = 1.8             # the crew's choice for a 4 km runway (b744: "3", a343: "LO")
 # FMA fields (fcc_node/modes.py; part of the bus contract: the 306 word's description)
 LAT_TOGA, LAT_LOC, LAT_ROLLOUT = 1, 5, 6
@@ -88,8 +95,9 @@ class Levers:
 
 
 class Crew:
-    def __init__(self, perf, pilot, mcp: Mcp, bcu: BrakeControlUnit):
+    def __init__(self, perf, pilot, mcp: Mcp, bcu: BrakeControlUnit, messages: dict | None = None):
         proc = perf.procedures
+        self.messages = messages or {}    # EICAS message number -> (id, text, level)
         self.perf = perf
         self.pilot = pilot
         self.mcp = mcp
@@ -125,6 +133,8 @@ class Crew:
         self.flying = False               # flying by hand (the take-over)
         self.takeover_at: float | None = None
         self.log: list[tuple[float, str]] = []
+        self.fuel_cutoff: set[int] = set()     # engines whose fuel control switch the crew set to CUTOFF
+        self._drill_seen: dict[str, float] = {}   # drill message id -> first seen
 
     # ------------------------------------------------------------------ QRH
     def vs1g(self, detent: int, mass: float) -> float:
@@ -155,6 +165,7 @@ class Crew:
             self.takeover_at = t
             self._note(t, "take-over: flying by hand")
         self._tune_ils(c)
+        self._engine_drills(c)
         if self.flying:
             return                           # the hand-flying pilot has the levers (Plant.advance)
         if not self.airborne:
@@ -173,6 +184,29 @@ class Crew:
         self.pedals = 0.0 if (self.bcu.armed or self.bcu.applying) else float(brakes)
 
     # ------------------------------------------------------------------ procedures
+    def _engine_drills(self, c: Cockpit) -> None:
+        if c.eicas_lines is None:
+            return
+        shown = {self.messages[n][0] for n, _ in c.eicas_lines if n in self.messages}
+        for msg_id in [m for m in self._drill_seen if m not in shown]:
+            del self._drill_seen[msg_id]
+        for n in range(1, self.perf.engine.count + 1):
+            if n in self.fuel_cutoff:
+                continue
+            for pattern, hold_s in ENGINE_DRILL_S.items():
+                msg_id = pattern.format(n=n)
+                if msg_id not in shown:
+                    continue
+                since = self._drill_seen.setdefault(msg_id, c.t_s)
+                if c.t_s - since >= hold_s:
+                    self.fuel_cutoff.add(n)
+                    self._note(c.t_s, f"{self.messages_text(msg_id)}: fuel control switch {n} CUTOFF"
+                               + (", fire switch pulled" if msg_id.startswith("FIRE") else ""))
+                    break
+
+    def messages_text(self, msg_id: str) -> str:
+        return next((text for i, text, _ in self.messages.values() if i == msg_id), msg_id)
+
     def _tune_ils(self, c: Cockpit) -> None:
         if self.ils == "departure" and c.lat is not None and self.pilot is not None:
             arr, dep = self.pilot.arrival, self.pilot.departure

@@ -32,6 +32,17 @@ Model (per engine)
   windmilling at about 30 % N1 per unit Mach), ``fire`` (the engine keeps running with the
   fire flag set until it is shut down; shutting it down is taken to fire the bottle and
   the flag clears). ``fail(i, kind)``: 'flameout', 'fire', 'shutdown', 'restart'.
+* Oil quantity (``oil_quantity_qt``, US quarts) holds its filled level (about 18 qt, a
+  little scatter per engine). Failures of the oil system and the sensors (``fail(i, kind,
+  **params)``, ended by ``clear(i, kind)``):
+  'oil_leak' (``rate_qt_per_min``, default 1.5): the quantity falls while the engine
+  turns; below ``OIL_PRESS_QTY_QT`` the pump loses suction and the pressure falls with
+  the quantity, and the oil runs hotter; after ``OIL_STARVED_S`` with no oil the engine
+  seizes (flameout, it cannot be restarted);
+  'egt_overtemp' (``delta_c``, default 250): the turbine runs hot, EGT that much above
+  its normal value while the engine burns fuel;
+  'n1_sensor': the N1 speed sensor fails (``n1_valid`` False: the EEC sends its N1 word
+  with failure warning); the engine runs on.
 * Reverser: lever < 0 unlocks it; deployment (and stowing) takes ``reverser_transit_s``,
   during which the engine is held at idle. ``step(..., weight_on_wheels=False)`` inhibits
   deployment (air/ground logic); None leaves the interlock to the caller.
@@ -46,7 +57,12 @@ __all__ = ["engine_defaults", "EngineOutputs", "Engines", "FAILURE_KINDS",
            "ENGINE_STATES"]
 
 _T0 = 288.15
-FAILURE_KINDS = ("flameout", "fire", "shutdown", "restart")
+FAILURE_KINDS = ("flameout", "fire", "shutdown", "restart", "oil_leak", "egt_overtemp", "n1_sensor")
+OIL_QTY_QT = 18.0            # filled oil quantity (the EICAS shows about 18-20 qt on the CF6)
+OIL_LEAK_QT_PER_MIN = 1.5    # default leak: the 4 qt low level in about 9 min
+OIL_PRESS_QTY_QT = 3.0       # below this the oil pressure falls with the quantity
+OIL_STARVED_S = 60.0         # this long without oil, running: the engine seizes
+EGT_OVERTEMP_C = 250.0       # default overtemperature: over the red line at cruise and climb thrust
 ENGINE_STATES = ("off", "starting", "running", "flameout", "fire")
 
 
@@ -72,6 +88,8 @@ class EngineOutputs:
     state: tuple
     reverser_deployed: tuple
     fire: tuple
+    oil_quantity_qt: tuple = ()
+    n1_valid: tuple = ()
 
     @property
     def total_thrust_n(self) -> float:
@@ -115,6 +133,12 @@ class Engines:
         self._egt_off = [rng.gauss(0.0, 8.0) for _ in range(self.n)]
         self._n1_off = [rng.gauss(0.0, 0.2) for _ in range(self.n)]
         self._oil_off = [rng.gauss(0.0, 2.0) for _ in range(self.n)]
+        self._oil_qty = [OIL_QTY_QT + rng.uniform(-0.5, 0.5) for _ in range(self.n)]
+        self._leak_qt_s = [0.0] * self.n     # oil leak rate while the engine turns
+        self._starved_s = [0.0] * self.n     # time run without oil
+        self._seized = [False] * self.n
+        self._egt_extra = [0.0] * self.n     # overtemperature, deg C
+        self._n1_ok = [True] * self.n
         self._x = [0.0] * self.n            # normalised spool speed while running (0 idle .. 1 TO)
         self._n1 = [0.0] * self.n
         self._n2 = [0.0] * self.n
@@ -162,14 +186,31 @@ class Engines:
             self._oilt[i] = 60.0 + 50.0 * f
             self._rev[i] = 0.0
 
-    def fail(self, engine_index: int, kind: str) -> None:
-        """Inject a failure or crew action: 'flameout', 'fire', 'shutdown', 'restart'."""
+    def _check(self, engine_index, kind) -> None:
         if isinstance(engine_index, bool) or not isinstance(engine_index, int) or not 0 <= engine_index < self.n:
             raise ValueError(f"engine_index={engine_index!r} must be 0..{self.n - 1}")
         if kind not in FAILURE_KINDS:
             raise ValueError(f"kind={kind!r} must be one of {', '.join(FAILURE_KINDS)}")
+
+    def fail(self, engine_index: int, kind: str, rate_qt_per_min: float | None = None,
+             delta_c: float | None = None) -> None:
+        """Inject a failure or crew action: 'flameout', 'fire', 'shutdown', 'restart',
+        'oil_leak' (``rate_qt_per_min``), 'egt_overtemp' (``delta_c``), 'n1_sensor'."""
+        self._check(engine_index, kind)
         i = engine_index
         st = self._state[i]
+        if kind == "oil_leak":
+            rate = OIL_LEAK_QT_PER_MIN if rate_qt_per_min is None else float(rate_qt_per_min)
+            if not 0.0 < rate <= 100.0:
+                raise ValueError(f"rate_qt_per_min={rate_qt_per_min!r} must be in (0, 100]")
+            self._leak_qt_s[i] = rate / 60.0
+        elif kind == "egt_overtemp":
+            delta = EGT_OVERTEMP_C if delta_c is None else float(delta_c)
+            if not 0.0 < delta <= 1000.0:
+                raise ValueError(f"delta_c={delta_c!r} must be in (0, 1000]")
+            self._egt_extra[i] = delta
+        elif kind == "n1_sensor":
+            self._n1_ok[i] = False
         if kind == "flameout":
             if st in ("running", "fire", "starting"):
                 self._state[i] = "flameout"
@@ -183,9 +224,20 @@ class Engines:
             self._fire[i] = False
             self._x[i] = 0.0
         elif kind == "restart":
-            if st in ("off", "flameout"):
+            if st in ("off", "flameout") and not self._seized[i]:
                 self._state[i] = "starting"
                 self._start_t[i] = 0.0
+
+    def clear(self, engine_index: int, kind: str) -> None:
+        """A failure ends: the leak stops (the oil lost stays lost), the EGT and the N1
+        sensor are normal again. The engine states (fire, flameout, shutdown) stay."""
+        self._check(engine_index, kind)
+        if kind == "oil_leak":
+            self._leak_qt_s[engine_index] = 0.0
+        elif kind == "egt_overtemp":
+            self._egt_extra[engine_index] = 0.0
+        elif kind == "n1_sensor":
+            self._n1_ok[engine_index] = True
 
     def start(self, engine_index: int) -> None:
         """Begin the start sequence of an engine that is off (same as fail(i, 'restart'))."""
@@ -318,6 +370,13 @@ class Engines:
                 oil_t = tat_c
             if running and self._fire[i]:
                 states_v[i] = "fire"
+            if ff > 0.0 and self._egt_extra[i]:
+                egt_t += self._egt_extra[i]
+            qty = self._oil_qty[i]
+            if self._leak_qt_s[i] and qty > 0.0 and n2 > 5.0:
+                qty = self._oil_qty[i] = max(0.0, qty - self._leak_qt_s[i] * dt)
+            if qty < OIL_PRESS_QTY_QT:
+                oil_t += 40.0 * (1.0 - qty / OIL_PRESS_QTY_QT)      # less oil, less cooling
             egtv[i] += (egt_t - egtv[i]) * a_egt
             oiltv[i] += (oil_t - oiltv[i]) * a_oil
             thrusts[i] = thrust
@@ -328,7 +387,16 @@ class Engines:
                 op = op_i * k * k + self._oil_off[i] * k
             else:
                 op = op_i + op_s * (n2 - n2i) / (d.n2_takeoff_pct - n2i) + self._oil_off[i]
+            if qty < OIL_PRESS_QTY_QT:
+                op *= qty / OIL_PRESS_QTY_QT
+                if running and qty <= 0.0:
+                    self._starved_s[i] += dt
+                    if self._starved_s[i] >= OIL_STARVED_S:
+                        self._seized[i] = True
+                        states_v[i] = "flameout"
+                        xs[i] = 0.0
             oilp[i] = op if op > 0.0 else 0.0
         self._out = EngineOutputs(tuple(thrusts), tuple(flows), tuple(n1v), tuple(n2v), tuple(egtv), tuple(oilp),
-                                  tuple(oiltv), tuple(states_v), tuple(r >= 1.0 for r in revv), tuple(self._fire))
+                                  tuple(oiltv), tuple(states_v), tuple(r >= 1.0 for r in revv), tuple(self._fire),
+                                  tuple(self._oil_qty), tuple(self._n1_ok))
         return self._out

@@ -1,5 +1,5 @@
-"""The plant assembly: the FCC voter, the crew's levers and the take-over, alerts with
-their levels and phases, who flew when, the gate hold for IRS alignment, sensing on
+"""The plant assembly: the FCC voter, the crew's levers and the take-over, alerts from
+the EICAS page with their levels and phases, the crew's engine drills, who flew when, the gate hold for IRS alignment, sensing on
 schedule, bad loading refused, the summary as strict JSON."""
 import dataclasses
 import json
@@ -74,7 +74,8 @@ def test_without_a_valid_channel_the_crew_waits_at_the_line_up_then_takes_over()
     assert plant.state.ground_speed_m_s == 0.0 and plant.controls.brakes == 1.0
     bed.run(0.2)
     assert plant.flown_by == "crew" and plant.crew.flying
-    assert [a["text"] for a in plant.alerts] == ["CREW TAKEOVER"] and plant.alerts[0]["level"] == "warning"
+    assert plant.alerts == [], "a take-over is no EICAS message: flown_by and the crew's log tell it"
+    assert any("take-over" in what for _, what in plant.crew.log)
     bed.run(20.0)
     assert plant.state.ground_speed_m_s > 5.0, "the crew takes off by hand (brakes off at 90 % thrust)"
     assert plant.summary()["flown_by"][0]["by"] == "crew"
@@ -92,41 +93,94 @@ def test_who_flew_when_is_a_list_of_intervals():
     assert flown[1]["from_s"] == pytest.approx(2.0, abs=0.25) and flown[1]["to_s"] == pytest.approx(4.0, abs=0.05)
 
 
-def test_the_fma_of_the_first_channel_is_shown_and_disconnects_and_isolations_are_alerts():
-    """Even from channels that no longer claim validity (every channel drops it after a second
-    failure): each alert is raised once, with its time."""
-    def with_fma(warn_from_s, valid=1):
-        base = fcc(3, 0, valid=valid)
-        return lambda t: {**base(t), "fma": {"lateral_mode": 2, "vertical_mode": 3, "autothrottle_mode": 2,
-                                             "autopilot_engaged": int(t < warn_from_s), "autoland_status": 0,
-                                             "autopilot_disconnect_warning": int(t >= warn_from_s)}}
-    def isolating_c(from_s):
-        base = with_fma(1e9)
-        return lambda t: {**base(t), "fcc_status": {"channel_valid": 1, "isolated_c": int(t >= from_s)}}
-    bed, plant = bed_with(("fcc_l", isolating_c(1.5)), ("fcc_c", with_fma(2.0, valid=0)), ("fcc_r", isolating_c(1.6)))
+def eicas(*shown, pages=1):
+    """A scripted EICAS: ``shown`` is (message id, from_s, to_s) per message; the page
+    shows those active at t, in the order given."""
+    from eicas_node.alert_table import load_table
+
+    table = load_table()
+    by_id = {m.id: m for m in table.messages}
+
+    def script(t):
+        on = [by_id[i] for i, t0, t1 in shown if t0 <= t < t1]
+        out = {"eicas_status": {"master_warning": int(any(m.level == "WARNING" for m in on)), "master_caution": 0,
+                                "pages": pages}}
+        for k in range(1, 12):
+            m = on[k - 1] if k <= len(on) else None
+            out[f"eicas_line_{k}"] = {"message": m.number if m else 0,
+                                      "level": table.level_codes[m.level] if m else 0, "line": k}
+        return out
+    return script
+
+
+def test_the_fma_of_the_first_channel_is_shown_and_the_alerts_are_the_eicas_page():
+    """Each message that comes onto the page is an alert with its level, phase and time,
+    and its end when it leaves; the status line shows the page now; memos are no alerts."""
+    fma = {"lateral_mode": 2, "vertical_mode": 3, "autothrottle_mode": 2, "autopilot_engaged": 1,
+           "autoland_status": 0, "autopilot_disconnect_warning": 0}
+    base = fcc(3, 0)
+    bed, plant = bed_with(("fcc_l", lambda t: {**base(t), "fma": fma}),
+                          ("eicas", eicas(("FCC_C_ISOLATED", 1.5, 1e9), ("AUTOPILOT_DISC", 2.0, 3.0),
+                                          ("PARK_BRAKE_SET", 0.0, 1e9))))
     bed.run(1.0)
     assert plant.status()["fma"]["lateral_mode"] == 2 and plant.alerts == []
-    bed.run(3.0)
-    assert [(a["text"], a["level"], a["at"]) for a in plant.alerts] == [
-        ("FCC-C ISOLATED", "caution", "0:00:01"), ("AP DISCONNECT", "warning", "0:00:02")]
+    bed.run(1.5)
+    assert [(a["text"], a["level"], a["at"], a["end_s"]) for a in plant.alerts] == [
+        ("FCC C ISOLATED", "ADVISORY", "0:00:01", None), (">AUTOPILOT DISC", "WARNING", "0:00:02", None)]
+    assert plant.alerts[0]["time_s"] == pytest.approx(1.5, abs=0.15)
+    assert plant.status()["alerts"] == ["FCC C ISOLATED 0:00:01", ">AUTOPILOT DISC 0:00:02"]
+    bed.run(1.0)
+    assert plant.alerts[1]["end_s"] == pytest.approx(3.0, abs=0.15) and plant.alerts[0]["end_s"] is None
+    assert plant.status()["alerts"] == ["FCC C ISOLATED 0:00:01"]
     assert plant.summary()["alerts"] == plant.alerts and plant.normal_alerts == []
-    assert plant.status()["alerts"] == ["FCC-C ISOLATED 0:00:01", "AP DISCONNECT 0:00:02"]
+
+
+def test_a_message_on_another_page_has_not_cleared():
+    bed, plant = bed_with(("fcc_l", fcc(3, 0)), ("eicas", eicas(("IRS_L", 0.5, 1.0), pages=2)))
+    bed.run(2.0)
+    assert [(a["text"], a["end_s"]) for a in plant.alerts] == [("IRS L", None)]
+
+
+def test_no_eicas_words_no_alerts():
+    bed, plant = bed_with(("fcc_l", fcc(3, 0)))
+    bed.run(1.0)
+    assert plant.alerts == [] and plant.status()["alerts"] == []
 
 
 @pytest.mark.parametrize("pressed_before_s,normal", [(1.9, True), (2.1, False)])
 def test_a_disconnect_warning_after_the_crews_own_disconnect_is_normal(pressed_before_s, normal):
-    def warning_from(t0):
-        base = fcc(3, 0)
-        return lambda t: {**base(t), "fma": {"lateral_mode": 6, "vertical_mode": 0, "autothrottle_mode": 0,
-                                             "autopilot_engaged": int(t < t0),
-                                             "autopilot_disconnect_warning": int(t >= t0)}}
-    bed, plant = bed_with(("fcc_l", warning_from(3.0)))
+    bed, plant = bed_with(("fcc_l", fcc(3, 0)), ("eicas", eicas(("AUTOPILOT_DISC", 3.0, 1e9))))
     bed.run(3.0 - pressed_before_s)
     plant.mcp.press("ap_disconnect", bed.time_s)
-    bed.run(pressed_before_s + 0.5)
+    bed.run(pressed_before_s + 0.05)
     alerts = plant.normal_alerts if normal else plant.alerts
-    assert [a["text"] for a in alerts] == ["AP DISCONNECT"] and alerts[0].get("normal", False) == normal
+    assert [a["text"] for a in alerts] == [">AUTOPILOT DISC"] and alerts[0].get("normal", False) == normal
     assert (plant.alerts if normal else plant.normal_alerts) == []
+
+
+@pytest.mark.parametrize("msg_id,hold_s", [("FIRE_ENG_3", 10.0), ("ENG_3_OIL_PRESS", 20.0), ("ENG_3_EGT", 20.0)])
+def test_the_crew_cuts_off_an_engine_its_message_has_shown_for_the_drill_time(msg_id, hold_s):
+    from flight_model.crew import ENGINE_DRILL_S
+
+    assert ENGINE_DRILL_S[msg_id.replace("3", "{n}")] == hold_s
+    bed, plant = bed_with(("fcc_l", fcc(3, 0)), ("eicas", eicas((msg_id, 1.0, 1e9))))
+    if msg_id.startswith("FIRE"):
+        plant.engines.fail(2, "fire")
+    bed.run(1.0 + hold_s - 0.1)
+    assert plant.crew.fuel_cutoff == set() and plant.engine_out.state[2] in ("running", "fire")
+    bed.run(0.4)
+    assert plant.crew.fuel_cutoff == {3}
+    assert plant.engine_out.state[2] == "off" and not plant.engine_out.fire[2], "shut down, the bottle fired"
+    assert [plant.engine_out.state[i] for i in (0, 1, 3)] == ["running"] * 3
+    assert any("CUTOFF" in what for _, what in plant.crew.log)
+
+
+def test_a_message_that_clears_restarts_the_drill_time():
+    bed, plant = bed_with(("fcc_l", fcc(3, 0)), ("eicas", eicas(("ENG_2_EGT", 1.0, 15.0), ("ENG_2_EGT", 15.5, 1e9))))
+    bed.run(30.0)
+    assert plant.crew.fuel_cutoff == set()
+    bed.run(6.0)
+    assert plant.crew.fuel_cutoff == {2}
 
 
 def irs(nav_from_s):
