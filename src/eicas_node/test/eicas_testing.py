@@ -7,7 +7,8 @@ from functools import lru_cache
 from pathlib import Path
 
 from avionics_bus.labels import LabelTable
-from avionics_bus.runner import SILENT
+from avionics_bus.a429 import Status
+from avionics_bus.runner import SILENT, Out
 from avionics_bus.wiring import Wiring
 from eicas_node.alert_table import AlertTable
 from eicas_node.alerting import Alerting
@@ -20,6 +21,7 @@ DT = 0.1
 KT = 1852.0 / 3600.0
 FT = 0.3048
 PSI = 6894.757293168
+QT = 0.946352946e-3
 DEG = math.pi / 180.0
 
 
@@ -91,6 +93,8 @@ class World:
         self.ff = [3000 / 3600.0] * 4
         self.oil_p = [60 * PSI] * 4
         self.oil_t = [100 + 273.15] * 4
+        self.oil_q = [18 * QT] * 4
+        self.n1_failed: set = set()     # engine indices whose EEC sends N1 with failure warning
         self.eec = [{"running": 1, "starting": 0, "flameout": 0, "fire": 0, "reverser_deployed": 0, "fault": 0}
                     for _ in range(4)]
         self.irs = {u: {"nav_mode": 1} for u in "lcr"}
@@ -118,9 +122,10 @@ class World:
 
         for i in range(4):
             def eec(t, i=i):
-                return {"n1_actual": w.n1[i], "n2_actual": w.n2[i], "exhaust_gas_temperature": w.egt_k[i],
+                n1 = Out(None, Status.FAILURE_WARNING) if i in w.n1_failed else w.n1[i]
+                return {"n1_actual": n1, "n2_actual": w.n2[i], "exhaust_gas_temperature": w.egt_k[i],
                         "fuel_flow": w.ff[i], "oil_pressure": w.oil_p[i], "oil_temperature": w.oil_t[i],
-                        "eec_status": w.eec[i]}
+                        "oil_quantity": w.oil_q[i], "eec_status": w.eec[i]}
             out[f"eec_{i + 1}"] = silent_or(f"eec_{i + 1}", eec)
         for u in "lcr":
             def irs(t, u=u):

@@ -71,6 +71,49 @@ def test_engine_fire_from_the_eec_word_reaches_the_crew():
     assert st["master_warning"] == 0 and st["aural"] == 0
 
 
+def test_oil_quantity_from_the_eec_word_low_level_raises_its_advisory_after_5_s():
+    from eicas_testing import QT
+
+    bed, c, world, disp = setup()
+    bed.run(7.0)
+    world.oil_q[2] = 4.0 * QT                  # on the low line: still inside
+    bed.run(10.0)
+    assert shown(bed, disp) == []
+    value, _, pad = disp.words["eicas_oil_qty_3"]
+    assert value == pytest.approx(4.0) and pad["colour"] == 0
+    world.oil_q[2] = 3.75 * QT                 # one count (0.25 qt) below it
+    bed.run(4.9)
+    assert not c.alerting.active
+    bed.run(0.6)
+    assert shown(bed, disp) == [("ENG 3 OIL QTY", "ADVISORY")]
+    assert disp.words["eicas_oil_qty_3"][2]["colour"] == 1
+    assert bed.value("eicas", "eicas_status")["master_caution"] == 0
+
+
+def test_a_failed_n1_word_raises_the_n1_indication_advisory_and_blanks_the_n1():
+    bed, c, world, disp = setup()
+    bed.run(7.0)
+    world.n1_failed.add(0)
+    bed.run(1.9)
+    assert not c.alerting.active
+    bed.run(0.6)
+    assert shown(bed, disp) == [(">ENG 1 N1 IND", "ADVISORY")]
+    assert c.signals["eng1_n1_fail"] is True and c.signals["eng2_n1_fail"] is False
+    assert disp.words["eicas_n1_1"][0] is None and disp.words["eicas_n1_2"][0] == pytest.approx(90.0, abs=0.02)
+    world.n1_failed.clear()
+    bed.run(0.5)
+    assert shown(bed, disp) == []
+
+
+def test_a_lost_eec_is_its_eec_message_not_an_n1_failure():
+    bed, c, world, disp = setup()
+    bed.run(7.0)
+    world.silent.add("eec_4")
+    bed.run(3.0)
+    assert c.signals["eng4_n1_fail"] is None
+    assert ("ENG_4_N1_IND" not in c.alerting.active) and "ENG_4_EEC_MODE" in c.alerting.active
+
+
 def test_a_silent_irs_is_reported_after_its_delay_and_kept_for_maintenance():
     bed, c, world, disp = setup()
     bed.run(7.0)

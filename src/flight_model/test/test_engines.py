@@ -203,3 +203,94 @@ def test_bad_input(perf):
         eng.fail(0, "explode")
     with pytest.raises(ValueError, match="engine_index"):
         eng.fail(4, "fire")
+
+
+# ---------------------------------------------------------------- oil, EGT and N1 sensor failures
+def test_oil_quantity_holds_without_a_leak(perf):
+    from flight_model.engines import OIL_QTY_QT
+
+    eng = Engines(perf, seed=3)
+    out = _settle(eng, 0.8, _air(7000.0), 0.78, seconds=60.0)
+    assert all(abs(q - OIL_QTY_QT) <= 0.5 for q in out.oil_quantity_qt)
+    assert out.n1_valid == (True,) * eng.n
+
+
+def test_oil_leak_quantity_then_pressure_fall_over_minutes_then_the_engine_seizes(perf):
+    from flight_model.engines import OIL_LEAK_QT_PER_MIN, OIL_PRESS_QTY_QT, OIL_STARVED_S
+
+    eng = Engines(perf, seed=1)
+    air = _air(7000.0)
+    before = _settle(eng, 0.6, air, 0.78, seconds=20.0)
+    q0, p0 = before.oil_quantity_qt[1], before.oil_pressure_psi[1]
+    eng.fail(1, "oil_leak")
+    out = _settle(eng, 0.6, air, 0.78, seconds=60.0)
+    assert out.oil_quantity_qt[1] == pytest.approx(q0 - OIL_LEAK_QT_PER_MIN, abs=0.01)
+    assert out.oil_pressure_psi[1] == pytest.approx(p0, abs=0.5), "pressure holds while the pump has oil"
+    assert out.oil_quantity_qt[0] == before.oil_quantity_qt[0], "the other engines keep their oil"
+    minutes_to_low = (q0 - OIL_PRESS_QTY_QT) / OIL_LEAK_QT_PER_MIN
+    out = _settle(eng, 0.6, air, 0.78, seconds=(minutes_to_low - 1.0) * 60.0 + 30.0)
+    q = out.oil_quantity_qt[1]
+    assert 0.0 < q < OIL_PRESS_QTY_QT
+    assert out.oil_pressure_psi[1] == pytest.approx(p0 * q / OIL_PRESS_QTY_QT, rel=0.05), "pressure falls with it"
+    assert out.oil_temperature_c[1] > out.oil_temperature_c[0] + 1.0, "less oil runs hotter"
+    out = _settle(eng, 0.6, air, 0.78, seconds=q / OIL_LEAK_QT_PER_MIN * 60.0 + OIL_STARVED_S - 2.0)
+    assert out.oil_quantity_qt[1] == 0.0 and out.oil_pressure_psi[1] == 0.0 and out.state[1] == "running"
+    out = _settle(eng, 0.6, air, 0.78, seconds=3.0)
+    assert out.state[1] == "flameout" and out.thrust_n[1] == 0.0, "seized without oil"
+    eng.fail(1, "restart")
+    assert _settle(eng, 0.6, air, 0.78, seconds=2.0).state[1] == "flameout", "a seized engine does not start"
+
+
+def test_oil_leak_rate_and_its_end(perf):
+    eng = Engines(perf)
+    air = _air(0.0)
+    q0 = _settle(eng, 0.3, air, 0.2, seconds=5.0).oil_quantity_qt[0]
+    eng.fail(0, "oil_leak", rate_qt_per_min=6.0)
+    q1 = _settle(eng, 0.3, air, 0.2, seconds=30.0).oil_quantity_qt[0]
+    assert q1 == pytest.approx(q0 - 3.0, abs=0.01)
+    eng.clear(0, "oil_leak")
+    assert _settle(eng, 0.3, air, 0.2, seconds=30.0).oil_quantity_qt[0] == q1, "the oil lost stays lost"
+
+
+def test_egt_overtemp_adds_its_delta_while_fuel_burns(perf):
+    from flight_model.engines import EGT_OVERTEMP_C
+
+    eng = Engines(perf, seed=2)
+    air = _air(7000.0)
+    before = _settle(eng, 0.6, air, 0.78, seconds=60.0)
+    eng.fail(2, "egt_overtemp")
+    out = _settle(eng, 0.6, air, 0.78, seconds=20.0)
+    assert out.egt_c[2] - before.egt_c[2] == pytest.approx(EGT_OVERTEMP_C, abs=1.0)
+    assert out.egt_c[2] > 960.0, "over the red line at cruise thrust"
+    assert out.egt_c[1] == pytest.approx(before.egt_c[1], abs=0.1) and out.thrust_n[2] == out.thrust_n[1]
+    eng.clear(2, "egt_overtemp")
+    eng.fail(3, "egt_overtemp", delta_c=100.0)
+    out = _settle(eng, 0.6, air, 0.78, seconds=20.0)
+    assert out.egt_c[2] == pytest.approx(before.egt_c[2], abs=1.0)
+    assert out.egt_c[3] - before.egt_c[3] == pytest.approx(100.0, abs=1.0)
+    eng.fail(3, "shutdown")
+    out = _settle(eng, 0.6, air, 0.78, seconds=30.0)
+    assert out.egt_c[3] < 300.0, "no fuel, no overtemperature"
+
+
+def test_n1_sensor_failure_flags_the_n1_only(perf):
+    eng = Engines(perf)
+    air = _air(0.0)
+    before = _settle(eng, 0.5, air, 0.2, seconds=60.0)
+    eng.fail(0, "n1_sensor")
+    out = _settle(eng, 0.5, air, 0.2, seconds=5.0)
+    assert out.n1_valid == (False, True, True, True)
+    assert out.thrust_n[0] == pytest.approx(before.thrust_n[0]) and out.state[0] == "running"
+    eng.clear(0, "n1_sensor")
+    assert _settle(eng, 0.5, air, 0.2, seconds=0.1).n1_valid == (True,) * eng.n
+
+
+@pytest.mark.parametrize("kwargs", [{"rate_qt_per_min": 0.0}, {"rate_qt_per_min": 101.0}])
+def test_bad_oil_leak_rates_are_refused(perf, kwargs):
+    with pytest.raises(ValueError, match="rate_qt_per_min"):
+        Engines(perf).fail(0, "oil_leak", **kwargs)
+
+
+def test_bad_egt_delta_is_refused(perf):
+    with pytest.raises(ValueError, match="delta_c"):
+        Engines(perf).fail(0, "egt_overtemp", delta_c=-5.0)
