@@ -515,11 +515,13 @@ def _single_process(wiring, units, params, params_file, status, fault_log):
 
 
 def _alert_text(a) -> str:
-    """An alert of the summary: a dict (text, level, time, phase) or, from older summaries, text."""
+    """An alert of the summary: a dict (text, level, time, phase, end: the EICAS message's
+    time on the page) or, from older summaries, text."""
     if isinstance(a, str):
         return a
     when = clock_text(a["time_s"]) if a.get("time_s") is not None else ""
-    tags = ", ".join(x for x in (a.get("level"), a.get("phase"), "normal" if a.get("normal") else "") if x)
+    until = f"until {clock_text(a['end_s'])}" if a.get("end_s") is not None else ""
+    tags = ", ".join(x for x in (a.get("level"), a.get("phase"), until, "normal" if a.get("normal") else "") if x)
     return f"{when}  {a.get('text', '?')}" + (f"  ({tags})" if tags else "")
 
 

@@ -6,8 +6,8 @@ import math
 from functools import lru_cache
 from pathlib import Path
 
-from avionics_bus.labels import LabelTable
 from avionics_bus.a429 import Status
+from avionics_bus.labels import LabelTable
 from avionics_bus.runner import SILENT, Out
 from avionics_bus.wiring import Wiring
 from eicas_node.alert_table import AlertTable

@@ -3,7 +3,6 @@ performance model's SFC, indications, start / flameout / fire / shutdown, revers
 bad input. Comparison figures: the performance model (ratings, idle, fuel flow), the
 brief's spool requirement (idle to 90 % take-off thrust in 6-8 s) and the engine
 defaults' own anchors (the type file's ``engine_model:``)."""
-import math
 
 import pytest
 
