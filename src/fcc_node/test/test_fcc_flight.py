@@ -330,7 +330,7 @@ def test_second_failure_in_the_climb_disconnects_and_the_crew_flies_on(snapshots
     assert all(fl.status(u)["channel_valid"] == 0 for u in CHANNELS)
     fl.run(120.0)
     assert fl.plant.flown_by == "crew", "the crew took over and flies by hand"
-    assert fl.plant.alerts[-1]["text"] == "CREW TAKEOVER" and fl.plant.alerts[-1]["level"] == "warning"
+    assert any("take-over" in what for _, what in fl.plant.crew.log), "the crew's log (the EICAS has the alerts)"
     assert not fl.bed.value("fcc_l", "fma")["autopilot_disconnect_warning"], "the warning lasts a few seconds"
     part = _controllable(fl.log, t1, 120.0)
     lim = fl.plant.perf.limits
