@@ -290,3 +290,35 @@ def test_phases_and_the_end_of_the_flight_come_from_the_fmc():
     plant.crew.pilot.phase = "cruise"
     bed.run(0.2)
     assert plant.status()["phase"] == "takeoff"
+
+
+def test_the_engine_failure_kinds_and_their_parameters_are_checked():
+    from avionics_bus.failures import FaultSpecError, check_faults, parse_fault
+    from flight_model.core import HOSTED_FAILURE_KINDS, HOSTED_FAILURE_PARAMS
+
+    kinds, params = {"eec_2": HOSTED_FAILURE_KINDS["eec"]}, {"eec_2": HOSTED_FAILURE_PARAMS["eec"]}
+    for spec in ("eec_2:oil_leak@10s", "eec_2:oil_leak@10s:rate_qt_per_min=0.01", "eec_2:egt_overtemp@1m:delta_c=1000",
+                 "eec_2:n1_sensor@5m:for=2m"):
+        check_faults([parse_fault(spec)], kinds, params)
+    for spec, why in (("eec_2:oil_leak@10s:rate=3", "takes no parameter 'rate'"),
+                      ("eec_2:oil_leak@10s:rate_qt_per_min=0", "outside 0.01..100"),
+                      ("eec_2:egt_overtemp@10s:delta_c=1001", "outside 1..1000"),
+                      ("eec_2:n1_sensor@10s:value=1", "takes no parameter 'value'"),
+                      ("eec_2:oil_spill@10s", "no failure kind 'oil_spill'")):
+        with pytest.raises(FaultSpecError, match=why):
+            check_faults([parse_fault(spec)], kinds, params)
+
+
+def test_the_eecs_send_oil_quantity_and_a_failed_n1_with_failure_warning():
+    from avionics_bus.a429 import Status
+
+    bed, plant = bed_with(("fcc_l", fcc(3, 0)))
+    bed.run(1.0)
+    q0 = bed.read("eec_2", "oil_quantity").value
+    assert q0 == pytest.approx(18.0 * 0.946352946e-3, rel=0.03)
+    bed.fail("eec_2:oil_leak", rate_qt_per_min=60.0)
+    bed.fail("eec_3:n1_sensor")
+    bed.run(5.0)
+    assert bed.read("eec_2", "oil_quantity").value == pytest.approx(q0 - 5.0 * 0.946352946e-3, abs=0.3e-3)
+    assert bed.read("eec_3", "n1_actual").status is Status.FAILURE_WARNING
+    assert bed.read("eec_2", "n1_actual").status is Status.NORMAL
