@@ -1,12 +1,12 @@
 """EICAS in flight: what an injected failure shows the crew, and the summary's alerts.
 
 Fast time, the demo (B744 WSSS 02C -> WMKK 32L, seed 1). The demo is flown once to 595 s
-(climbing through about FL150); every fault then flies on from a deep copy of that engine
+(levelled off at its cruise level, FL240); every fault then flies on from a deep copy of that engine
 (cores, receivers, plant, the taps), so each costs only its own minutes:
 
 * ``eec_3:fire@700s``: FIRE ENG 3 and master WARNING within 1 s; the crew's fire drill
   cuts engine 3 off, >ENG 3 SHUTDOWN follows, the autopilot stays in and the aircraft
-  climbs on three engines;
+  cruises on three engines;
 * ``adc_2:pitot_blockage@600s``: the air-data disagreement caution (IAS DISAGREE);
 * ``irs_l:silent@600s`` (a killed IRS in fast time: its bus goes silent; the ROS kill is
   in ``test_a_killed_irs_on_the_ros_graph_is_its_message``): IRS L;
@@ -94,7 +94,7 @@ class Flight:
 
 
 @pytest.fixture(scope="module")
-def climb():
+def airborne():
     from avionics_cli.fasttime import build_engine
     from avionics_cli.flight import FlyOptions, prepare
     from avionics_cli.scenarios import Observer
@@ -105,12 +105,12 @@ def climb():
     engine, plant = build_engine(opts, wiring, [], taps=[observer, lights])
     fl = Flight(engine, plant, observer, lights)
     fl.run_to(SNAPSHOT_S)
-    assert plant.phase == "climb" and fl.plant.summary()["alerts"] == [], "a nominal climb so far"
+    assert plant.phase in ("climb", "cruise") and fl.plant.summary()["alerts"] == [], "nominal so far"
     return fl
 
 
-def fly_on(climb, faults, until_s):
-    fl = climb.copy()
+def fly_on(airborne, faults, until_s):
+    fl = airborne.copy()
     for spec in faults:
         fl.fail(spec)
     fl.run_to(until_s)
@@ -120,8 +120,8 @@ def fly_on(climb, faults, until_s):
 
 
 @pytest.fixture(scope="module")
-def fire(climb):
-    return fly_on(climb, ["eec_3:fire@700s"], 760.0)
+def fire(airborne):
+    return fly_on(airborne, ["eec_3:fire@700s"], 760.0)
 
 
 def test_engine_fire_warning_and_master_warning_within_1_s(fire):
@@ -129,11 +129,11 @@ def test_engine_fire_warning_and_master_warning_within_1_s(fire):
     assert level == "WARNING" and 700.0 <= t <= 701.0
     assert any(700.0 <= x <= 701.0 for x in fire.lights.onsets["master_warning"])
     a = fire.alert("FIRE ENG 3")
-    assert a["level"] == "WARNING" and 700.0 <= a["time_s"] <= 701.0 and a["phase"] == "climb"
+    assert a["level"] == "WARNING" and 700.0 <= a["time_s"] <= 701.0 and a["phase"] == "cruise"
     assert a["at"] == "0:11:40"
 
 
-def test_the_crews_fire_drill_shuts_the_engine_down_and_it_climbs_on_three(fire):
+def test_the_crews_fire_drill_shuts_the_engine_down_and_it_flies_on_three(fire):
     from flight_model.crew import ENGINE_DRILL_S
 
     a = fire.alert("FIRE ENG 3")
@@ -144,11 +144,12 @@ def test_the_crews_fire_drill_shuts_the_engine_down_and_it_climbs_on_three(fire)
     assert shutdown["level"] == "CAUTION" and shutdown["time_s"] > a["time_s"]
     texts = [x["text"] for x in fire.plant.summary()["alerts"]]
     assert ">AUTOPILOT DISC" not in texts and fire.plant.flown_by == "fcc"
-    assert fire.plant.state.v_down_m_s < -2.0, "climbing on three engines"
+    s = fire.plant.state
+    assert abs(s.v_down_m_s) < 5.0 and s.cas_m_s > 230 * 0.514444, "level at its speed on three engines"
 
 
-def test_pitot_blockage_gives_the_air_data_disagreement_caution(climb):
-    fl = fly_on(climb, ["adc_2:pitot_blockage@600s"], 720.0)
+def test_pitot_blockage_gives_the_air_data_disagreement_caution(airborne):
+    fl = fly_on(airborne, ["adc_2:pitot_blockage@600s"], 720.0)
     t, level = fl.first("IAS DISAGREE")
     assert level == "CAUTION" and 600.0 < t <= 720.0
     a = fl.alert("IAS DISAGREE")
@@ -156,15 +157,15 @@ def test_pitot_blockage_gives_the_air_data_disagreement_caution(climb):
     assert ">AUTOPILOT DISC" not in [x["text"] for x in fl.plant.summary()["alerts"]]
 
 
-def test_a_silent_irs_is_its_message(climb):
-    fl = fly_on(climb, ["irs_l:silent@600s"], 615.0)
+def test_a_silent_irs_is_its_message(airborne):
+    fl = fly_on(airborne, ["irs_l:silent@600s"], 615.0)
     t, level = fl.first("IRS L")
     assert level == "ADVISORY" and 602.0 <= t <= 604.0, "2 s confirmation, then the page"
     assert fl.alert("IRS L")["level"] == "ADVISORY"
 
 
-def test_a_hard_over_fcc_is_its_channel_message_and_no_autopilot_disconnect(climb):
-    fl = fly_on(climb, ["fcc_c:hardover@600s:axis=pitch"], 640.0)
+def test_a_hard_over_fcc_is_its_channel_message_and_no_autopilot_disconnect(airborne):
+    fl = fly_on(airborne, ["fcc_c:hardover@600s:axis=pitch"], 640.0)
     t, level = fl.first("FCC C ISOLATED")
     assert level == "ADVISORY" and 600.0 < t <= 602.0
     texts = [x["text"] for x in fl.plant.summary()["alerts"]]
@@ -172,10 +173,10 @@ def test_a_hard_over_fcc_is_its_channel_message_and_no_autopilot_disconnect(clim
     assert fl.first(">AUTOPILOT DISC") is None and fl.plant.flown_by == "fcc"
 
 
-def test_an_egt_overtemperature_is_its_caution_and_the_crew_cuts_the_engine_off(climb):
+def test_an_egt_overtemperature_is_its_caution_and_the_crew_cuts_the_engine_off(airborne):
     from flight_model.crew import ENGINE_DRILL_S
 
-    fl = fly_on(climb, ["eec_4:egt_overtemp@600s"], 650.0)
+    fl = fly_on(airborne, ["eec_4:egt_overtemp@600s"], 650.0)
     a = fl.alert("ENG 4 EGT")
     assert a is not None and a["level"] == "CAUTION" and 600.0 < a["time_s"] < 610.0
     assert any(600.0 < x < 610.0 for x in fl.lights.onsets["master_caution"])
