@@ -93,13 +93,17 @@ inhibits:
   takeoff_caution:
     description: master CAUTION and beeper from 80 kt at take-off thrust until 400 ft RA or 20 s after rotation; after a rejected take-off until below 75 kt
     source: FCOM via reference (109 PW passenger; the 405 freighter has 800 ft / 30 s)
-    open: on_ground and cas_kt >= 80 and (eng2_n1_pct > takeoff_thrust_n1_pct or eng3_n1_pct > takeoff_thrust_n1_pct)
+    open: >-
+      on_ground and cas_kt >= 80 and ((eng2_n1_pct > takeoff_thrust_n1_pct and not eng2_reverser_deployed)
+      or (eng3_n1_pct > takeoff_thrust_n1_pct and not eng3_reverser_deployed))
     close: radio_height_ft > 400 or time_since_rotation_s > 20 or (on_ground and cas_kt < 75)
     effects: [master, aural]
   takeoff_warning:
     description: fire bell and master WARNING for new warnings (not CONFIG GEAR) from V1 until 400 ft RA or 25 s after V1
     source: 'FCOM via reference; AMM: V1 from CAS, or pitch > 5 deg if V1/CAS invalid (v1_passed)'
-    open: on_ground and v1_passed and (eng2_n1_pct > takeoff_thrust_n1_pct or eng3_n1_pct > takeoff_thrust_n1_pct)
+    open: >-
+      on_ground and v1_passed and ((eng2_n1_pct > takeoff_thrust_n1_pct and not eng2_reverser_deployed)
+      or (eng3_n1_pct > takeoff_thrust_n1_pct and not eng3_reverser_deployed))
     close: radio_height_ft > 400 or window_open_s > 25 or (on_ground and cas_kt < 75)
     effects: [master, aural]
   config_gear:
@@ -146,12 +150,15 @@ messages:
     ata: 27
     condition: >-
       on_ground and eng_run_count >= 3
-      and (eng2_n1_pct > takeoff_thrust_n1_pct or eng3_n1_pct > takeoff_thrust_n1_pct)
+      and ((eng2_n1_pct > takeoff_thrust_n1_pct and not eng2_reverser_deployed)
+           or (eng3_n1_pct > takeoff_thrust_n1_pct and not eng3_reverser_deployed))
       and not flaps_takeoff and not v1_passed
-    clear: flaps_takeoff or (eng2_n1_pct <= takeoff_thrust_n1_pct and eng3_n1_pct <= takeoff_thrust_n1_pct)
+    clear: >-
+      flaps_takeoff or ((eng2_n1_pct <= takeoff_thrust_n1_pct or eng2_reverser_deployed)
+                        and (eng3_n1_pct <= takeoff_thrust_n1_pct or eng3_reverser_deployed))
     delay_s: 0
     latching: no
-    note: 'FCOM 15.20.11 / AMM 27-90: armed until V1; clears when corrected or thrust leaves the take-off range (AMM 10 s later: not modelled)'
+    note: 'FCOM 15.20.11 / AMM 27-90: armed until V1; clears when corrected or thrust leaves the take-off range (AMM 10 s later: not modelled); reverse thrust on the landing roll is not take-off thrust (project: the reverser flag)'
   - number: 12
     id: CONFIG_GEAR_FLAPS
     text: '>CONFIG GEAR'

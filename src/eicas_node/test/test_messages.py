@@ -163,3 +163,16 @@ def test_invalid_data_never_raise_and_clear_a_hysteresis_message():
     d2 = Driver(base("cruise"))
     d2.run(10.0, adc1_altitude_ft=None, eng1_n2_pct=None, cas_kt=None)
     assert not d2.al.active                # no ALT DISAGREE, ENG FAIL or OVERSPEED from invalid data
+
+
+def test_reverse_thrust_on_the_landing_roll_is_not_a_take_off_configuration():
+    """N1 above the take-off range with the flaps at 30 and below V1: reverse thrust after
+    a landing raises no CONFIG FLAPS and opens no take-off inhibit; forward thrust does."""
+    s = base("takeoff_config")
+    s.update(flaps_takeoff=False, flap_lever=6, flaps_landing=True, cas_kt=120.0)
+    rev = {f"eng{n}_reverser_deployed": True for n in (1, 2, 3, 4)}
+    d = Driver(s).run(1.0, eng2_n1_pct=80.0, eng3_n1_pct=80.0, **rev)
+    opened = {name for name, w in d.al.windows.items() if w.is_open}
+    assert not d.active("CONFIG_FLAPS") and not opened & {"takeoff_caution", "takeoff_warning"}
+    d.run(0.5, eng2_reverser_deployed=False)        # engine 2 stowed at take-off thrust
+    assert d.active("CONFIG_FLAPS") and d.al.windows["takeoff_caution"].is_open
