@@ -7,7 +7,8 @@ Fast time, the demo (B744 WSSS 02C -> WMKK 32L, seed 1). The demo is flown once 
 * ``eec_3:fire@700s``: FIRE ENG 3 and master WARNING within 1 s; the crew's fire drill
   cuts engine 3 off, >ENG 3 SHUTDOWN follows, the autopilot stays in and the aircraft
   cruises on three engines;
-* ``adc_2:pitot_blockage@600s``: the air-data disagreement caution (IAS DISAGREE);
+* ``adc_2:pitot_blockage@600s``: the air-data disagreement caution (IAS DISAGREE, once
+  the descent begins);
 * ``irs_l:silent@600s`` (a killed IRS in fast time: its bus goes silent; the ROS kill is
   in ``test_a_killed_irs_on_the_ros_graph_is_its_message``): IRS L;
 * ``fcc_c:hardover@600s:axis=pitch``: FCC C ISOLATED and no AUTOPILOT DISC;
@@ -78,9 +79,9 @@ class Flight:
         else:
             self.engine.plant.failures.add(f)
 
-    def run_to(self, t_s: float) -> None:
+    def run_to(self, t_s: float, until=None) -> None:
         frames = round(t_s * 1e9 / self.engine.wiring.base_frame_ns) - self.engine.frame
-        self.engine.run_frames(frames)
+        self.engine.run_frames(frames, until)
 
     @property
     def eicas(self) -> list:
@@ -109,11 +110,11 @@ def airborne():
     return fl
 
 
-def fly_on(airborne, faults, until_s):
+def fly_on(airborne, faults, until_s, until=None):
     fl = airborne.copy()
     for spec in faults:
         fl.fail(spec)
-    fl.run_to(until_s)
+    fl.run_to(until_s, until and (lambda: until(fl)))
     print("\n", faults, [(round(t, 2), tx, lv) for t, tx, lv in fl.eicas],
           [(a["text"], a["level"], a["time_s"], a["end_s"]) for a in fl.plant.summary()["alerts"]])
     return fl
@@ -149,9 +150,11 @@ def test_the_crews_fire_drill_shuts_the_engine_down_and_it_flies_on_three(fire):
 
 
 def test_pitot_blockage_gives_the_air_data_disagreement_caution(airborne):
-    fl = fly_on(airborne, ["adc_2:pitot_blockage@600s"], 720.0)
+    """In the cruise the blocked pitot reads right (CAS held); from the top of descent
+    (about 800 s) its CAS acts as an altimeter and falls away from the other two."""
+    fl = fly_on(airborne, ["adc_2:pitot_blockage@600s"], 1000.0, until=lambda f: f.first("IAS DISAGREE"))
     t, level = fl.first("IAS DISAGREE")
-    assert level == "CAUTION" and 600.0 < t <= 720.0
+    assert level == "CAUTION" and 600.0 < t <= 1000.0
     a = fl.alert("IAS DISAGREE")
     assert a["level"] == "CAUTION" and a["time_s"] == pytest.approx(t, abs=0.2)
     assert ">AUTOPILOT DISC" not in [x["text"] for x in fl.plant.summary()["alerts"]]

@@ -77,7 +77,7 @@ HOSTED_FAILURE_KINDS = {
 HOSTED_FAILURE_PARAMS = {
     "eec": {"oil_leak": {"rate_qt_per_min": Param("oil lost per minute (default 1.5)", low=0.01, high=100.0,
                                                   unit="qt/min")},
-            "egt_overtemp": {"delta_c": Param("EGT above normal (default 350)", low=1.0, high=1000.0, unit="C")}},
+            "egt_overtemp": {"delta_c": Param("EGT above normal (default 450)", low=1.0, high=1000.0, unit="C")}},
 }
 IRU_SIDES = ("l", "c", "r")
 US_QUART_M3 = UNITS["qt"][0]

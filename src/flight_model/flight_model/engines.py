@@ -39,7 +39,7 @@ Model (per engine)
   turns; below ``OIL_PRESS_QTY_QT`` the pump loses suction and the pressure falls with
   the quantity, and the oil runs hotter; after ``OIL_STARVED_S`` with no oil the engine
   seizes (flameout, it cannot be restarted);
-  'egt_overtemp' (``delta_c``, default 350): the turbine runs hot, EGT that much above
+  'egt_overtemp' (``delta_c``, default 450): the turbine runs hot, EGT that much above
   its normal value while the engine burns fuel;
   'n1_sensor': the N1 speed sensor fails (``n1_valid`` False: the EEC sends its N1 word
   with failure warning); the engine runs on.
@@ -62,7 +62,7 @@ OIL_QTY_QT = 18.0            # filled oil quantity (the EICAS shows about 18-20 
 OIL_LEAK_QT_PER_MIN = 1.5    # default leak: the 4 qt low level in about 9 min
 OIL_PRESS_QTY_QT = 3.0       # below this the oil pressure falls with the quantity
 OIL_STARVED_S = 60.0         # this long without oil, running: the engine seizes
-EGT_OVERTEMP_C = 350.0       # default overtemperature: over the red line (960 C) from cruise thrust up
+EGT_OVERTEMP_C = 450.0       # default overtemperature: over the red line (960 C) from cruise thrust up
 ENGINE_STATES = ("off", "starting", "running", "flameout", "fire")
 
 
