@@ -4,7 +4,8 @@ ROS graph, see test_flight_graph.py), B744 WSSS 02C -> WMKK 32L, seed 1.
 * The demo, flown by the three FCCs on the real IRS, ADC and FMC cores, gate to stop:
   touchdown 300-600 m past the threshold within 3 m of the centreline at under 3 ft/s;
   the phases (from the FMC's status word and the FCCs' FMA) in order; no crew-flown
-  time; no alert (the crew's own autopilot disconnect after the roll-out is a normal one).
+  time; no alert on the EICAS page (the crew's own autopilot disconnect after the roll-out
+  is a normal one).
 * A second FCC failure (``fcc_c`` pitch hardover at 600 s, isolated; ``fcc_l`` silent at
   700 s: redundancy lost, the autopilot disconnects): the crew takes over, flies the rest
   of the flight plan by hand and lands on the destination runway; the distance flown stays
@@ -70,7 +71,7 @@ def test_no_alert_in_the_nominal_flight_and_the_crews_disconnect_is_normal(demo)
     assert demo["alerts"] == []
     normal = demo["normal_alerts"]
     assert [(a["text"], a["level"], a["phase"], a["normal"]) for a in normal] == [
-        ("AP DISCONNECT", "warning", "rollout", True)]
+        (">AUTOPILOT DISC", "WARNING", "rollout", True)]
     rollout_start = sum(p["time_s"] for p in demo["phases"][:DEMO_PHASES.index("rollout")])
     assert normal[0]["time_s"] >= rollout_start, "the autopilot stayed engaged until the roll-out"
 
@@ -107,7 +108,9 @@ def test_after_a_second_fcc_failure_the_crew_flies_the_plan_to_the_destination(d
     assert [x["by"] for x in flown] == ["fcc", "crew"]
     assert 700.0 < flown[1]["from_s"] < 702.0 and flown[1]["to_s"] == pytest.approx(s["total_time_s"], abs=0.1)
     texts = [(a["text"], a["level"]) for a in s["alerts"]]
-    assert texts == [("FCC-C ISOLATED", "caution"), ("AP DISCONNECT", "warning"), ("CREW TAKEOVER", "warning")]
+    assert texts[:4] == [("FCC C ISOLATED", "ADVISORY"), (">AUTOPILOT DISC", "WARNING"), (">AUTOTHROT DISC", "CAUTION"),
+                         ("FCC L FAIL", "ADVISORY")], "the EICAS page, in the order the messages came up"
+    assert 600.0 < s["alerts"][0]["time_s"] < 601.0 and 700.0 < s["alerts"][1]["time_s"] < 701.0
     assert not any(a.get("normal") for a in s["alerts"])
     # on to the destination along the plan: the distance near the route's, landed on the runway
     assert s["distance_nm"] == pytest.approx(demo["distance_nm"], rel=0.05)
