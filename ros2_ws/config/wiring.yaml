@@ -24,7 +24,10 @@ channels:
   pitot_static_1: &pitot {fields: [total_pressure, static_pressure, total_air_temperature], period_ms: 40}
   pitot_static_2: *pitot
   pitot_static_3: *pitot
-  fuel_probes: {fields: [tank_1, tank_2, tank_3, tank_4, tank_5, tank_6, tank_7, tank_8], period_ms: 200}
+  fuel_probes:                     # capacitance probes (m^3) and densitometers (kg/m^3, 0 = none / uncovered)
+    fields: [volume_1, volume_2, volume_3, volume_4, volume_5, volume_6, volume_7, volume_8,
+             density_1, density_2, density_3, density_4, density_5, density_6, density_7, density_8]
+    period_ms: 200
 
 equipment:
   flight_model:
@@ -55,6 +58,10 @@ equipment:
       flaps: {equipment: sfcc, labels: [flap_lever]}
       gear: {equipment: lgciu, labels: [gear_status]}
       mcp: {equipment: mcp, labels: [mcp_discrete]}
+      fuel_commands:                 # the fuel system obeys the FCMC whose master bit is set
+        equipment: fcmc
+        labels: [fuel_pump_commands, fuel_valve_commands]
+        select: each
 
   # sensor boxes the plant models (their buses come from the flight_model process)
   ra:
@@ -98,6 +105,11 @@ equipment:
     hosted_by: flight_model
     period_ms: 100
     transmits: {mcp_discrete: 100}
+  fsib:
+    description: fuel-system interface box (pump pressure, valve position and low-level float switches)
+    hosted_by: flight_model
+    period_ms: 200
+    transmits: {fuel_pump_pressure: 200, fuel_valves_open: 200, fuel_valves_closed: 200, fuel_low_level: 200}
   bcu:
     description: brake control unit (autobrake, parking brake)
     hosted_by: flight_model
@@ -142,7 +154,8 @@ equipment:
                 vertical_deviation: 60, roll_command: 60, target_altitude: 120, target_airspeed: 120,
                 target_mach: 60, target_vertical_speed: 120, gross_weight: 120, zero_fuel_weight: 600,
                 actual_navigation_performance: 120, required_navigation_performance: 120,
-                n1_limit: 120, vref: 600, v2: 600, vr: 600, v1: 600, fmc_status: 120}
+                n1_limit: 120, vref: 600, v2: 600, vr: 600, v1: 600, fmc_status: 120,
+                zero_fuel_cg: 600}
     inputs:
       inertial:
         equipment: irs
@@ -224,7 +237,7 @@ equipment:
       guidance: {equipment: fmc, labels: [fmc_status, v1, gross_weight, zero_fuel_weight], select: each}
       radio_altitude: {equipment: ra, labels: [radio_height]}
       gpws: {equipment: gpws, labels: [gpws_discrete, gpws_alerts, gpws_status]}
-      fuel: {equipment: fcmc, labels: [fcmc_status, fuel_warnings, fuel_on_board], select: each}
+      fuel: {equipment: fcmc, labels: [fcmc_status, fuel_warnings, fuel_on_board, fuel_alerts], select: each}
       transponder: {equipment: xpdr, labels: [xpdr_status], select: each}
       flaps: {equipment: sfcc, labels: [flap_lever]}
       gear: {equipment: lgciu, labels: [gear_status]}
@@ -252,11 +265,21 @@ equipment:
     executable: fcmc_node
     period_ms: 200
     transmits: {fuel_on_board: 200, zero_fuel_weight: 200, gross_weight: 200,
-                center_of_gravity: 200, fuel_warnings: 400, fcmc_status: 400}
+                center_of_gravity: 200, fuel_warnings: 400, fcmc_status: 400, fuel_alerts: 400,
+                fuel_pump_commands: 200, fuel_valve_commands: 200, tank_quantity_1: 400, tank_quantity_2: 400,
+                tank_quantity_3: 400, tank_quantity_4: 400, tank_quantity_5: 400, tank_quantity_6: 400,
+                tank_quantity_7: 400, tank_quantity_8: 400, fuel_used: 400, fuel_to_remain: 1000,
+                jettison_time_to_go: 1000, zero_fuel_cg: 400}
     inputs:
       fuel_probes: {channel: true}
       engines: {equipment: eec, labels: [fuel_flow], select: each}
-      entries: {equipment: fmc, labels: [zero_fuel_weight]}
+      entries: {equipment: fmc, labels: [zero_fuel_weight, zero_fuel_cg]}
+      fuel_system: {equipment: fsib, labels: [fuel_pump_pressure, fuel_valves_open, fuel_valves_closed, fuel_low_level]}
+      air_data: {equipment: adc, labels: [pressure_altitude]}
+      inertial: {equipment: irs, labels: [pitch_angle]}
+      flaps: {equipment: sfcc, labels: [flap_angle]}
+      gear: {equipment: lgciu, labels: [gear_status]}
+      cross_channel: {equipment: fcmc, labels: [fcmc_status]}   # the other FCMC: master / standby
 
   xpdr:
     description: ATC transponder (Mode A/C/S, ADS-B out); its radio frames go out on /rf/<unit>
@@ -295,6 +318,7 @@ units:
       flaps: [sfcc_1]
       gear: [lgciu_1]
       mcp: [mcp_1]
+      fuel_commands: [fcmc_1, fcmc_2]
   ra_1: {equipment: ra, sdi: 1}
   ra_2: {equipment: ra, sdi: 2}
   ra_3: {equipment: ra, sdi: 3}
@@ -413,8 +437,13 @@ units:
       flaps: [sfcc_1]
       gear: [lgciu_1]
 
-  fcmc_1: {equipment: fcmc, sdi: 1, inputs: {fuel_probes: fuel_probes, engines: [eec_1, eec_2, eec_3, eec_4], entries: [fmc_l, fmc_r]}}
-  fcmc_2: {equipment: fcmc, sdi: 2, inputs: {fuel_probes: fuel_probes, engines: [eec_1, eec_2, eec_3, eec_4], entries: [fmc_r, fmc_l]}}
+  fsib_1: {equipment: fsib, sdi: 0}
+  fcmc_1: {equipment: fcmc, sdi: 1, inputs: {fuel_probes: fuel_probes, engines: [eec_1, eec_2, eec_3, eec_4], entries: [fmc_l, fmc_r],
+                                             fuel_system: [fsib_1], air_data: [adc_1, adc_3, adc_2], inertial: [irs_l, irs_c, irs_r],
+                                             flaps: [sfcc_1], gear: [lgciu_1], cross_channel: [fcmc_2]}}
+  fcmc_2: {equipment: fcmc, sdi: 2, inputs: {fuel_probes: fuel_probes, engines: [eec_1, eec_2, eec_3, eec_4], entries: [fmc_r, fmc_l],
+                                             fuel_system: [fsib_1], air_data: [adc_2, adc_3, adc_1], inertial: [irs_r, irs_c, irs_l],
+                                             flaps: [sfcc_1], gear: [lgciu_1], cross_channel: [fcmc_1]}}
 
   xpdr_1: {equipment: xpdr, sdi: 1, inputs: {air_data: [adc_1, adc_2], inertial: [irs_l, irs_r],
                                              guidance: [fmc_l, fmc_r], gear: [lgciu_1]}}

@@ -378,7 +378,7 @@ class AircraftPerformance:
         except yaml.YAMLError as exc:
             raise AircraftDataError(f"{file}: not valid YAML: {exc}") from None
         top = _Section(file, "", doc)
-        self._read(top, path.stem)
+        self._read(top, path.stem, file)
         top.finish()
         self._polar_cache: dict = {}
         self.drag_factor = 1.0       # this airframe's drag / the book's (PERF FACTOR)
@@ -400,7 +400,7 @@ class AircraftPerformance:
 
     # -- loading ---------------------------------------------------------------------------
 
-    def _read(self, top: _Section, stem: str) -> None:
+    def _read(self, top: _Section, stem: str, file: str = "") -> None:
         version = top.integer("schema_version", low=1)
         if version != SCHEMA_VERSION:
             raise top.error("schema_version", f"this loader reads schema version {SCHEMA_VERSION}")
@@ -422,6 +422,7 @@ class AircraftPerformance:
         self.engine = self._read_engines(top.section("engines"))
         self._read_limits(top.section("limits"))
         self._read_fuel(top.section("fuel"))
+        self._read_fuel_system(top, file)
         self._read_type_behaviour(top)
         self.masses = Masses(self._oew, self._mzfw, self._mlw, self._mtow, self._mrw,
                              sum(t.capacity_kg for t in self.tanks))
@@ -660,7 +661,7 @@ class AircraftPerformance:
 
     def _read_fuel(self, sec: _Section) -> None:
         self.fuel_density = sec.number("density_kg_per_l", low=0.7, high=0.9)
-        usable = sec.number("usable_capacity_l", low=0, low_open=True)
+        usable = self.usable_fuel_l = sec.number("usable_capacity_l", low=0, low_open=True)
         tanks, seen = [], set()
         for i, entry in enumerate(sec.items("tanks")):
             t = _Section(sec.file, f"{sec.key('tanks')}[{i}]", entry)
@@ -677,6 +678,34 @@ class AircraftPerformance:
             raise sec.error("usable_capacity_l", f"differs from the sum of the tanks ({total:g} L) by more than 1 %")
         self.tanks = tuple(tanks)
         sec.finish()
+
+    def _read_fuel_system(self, top: _Section, file: str) -> None:
+        """The optional ``fuel_system:`` section (tanks, pumps, valves: avionics_common.fuel_layout);
+        its tanks must be ``fuel.tanks`` (same names and order, capacities within 0.1 L, arms
+        equal once moved from LEMAC to the datum)."""
+        from avionics_common.fuel_layout import FuelLayoutError, build_layout
+
+        raw = top._raw("fuel_system", False)
+        self.fuel_layout = None
+        if raw is None:
+            return
+        try:
+            lay = build_layout(raw, type_name=self.type, file=file, type_total_l=self.usable_fuel_l)
+        except FuelLayoutError as exc:
+            raise AircraftDataError(str(exc)) from None
+        names = [t.name for t in self.tanks]
+        if list(lay.tank_names) != names:
+            raise top.error("fuel_system", f"tanks {', '.join(lay.tank_names)} must be fuel.tanks "
+                                           f"({', '.join(names)}) in the same order")
+        for i, (a, b) in enumerate(zip(self.tanks, lay.tanks)):
+            if abs(a.capacity_l - b.capacity_m3 * 1000.0) > 0.1:
+                raise top.error("fuel_system", f"tanks[{i}] ({b.name}) capacity {b.capacity_m3 * 1000:g} L differs "
+                                               f"from fuel.tanks[{i}] capacity_l {a.capacity_l:g}")
+            if a.arm is not None and abs(a.arm + lay.lemac_m - b.arm_m) > 0.01:
+                raise top.error("fuel_system", f"tanks[{i}] ({b.name}) arm {b.arm_m:g} m aft of the datum is not "
+                                               f"fuel.tanks[{i}] arm_m {a.arm:g} aft of LEMAC + lemac_m "
+                                               f"{lay.lemac_m:g}")
+        self.fuel_layout = lay
 
     def _read_type_behaviour(self, top: _Section) -> None:
         sec = top.section("procedures")

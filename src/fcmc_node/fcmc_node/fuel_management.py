@@ -6,7 +6,7 @@ low-level float switches, the engines' fuel flows, the crew's ZFW and ZFW CG, th
 state) and gives (:class:`FcmcResult`) quantity per tank and fuel on board, fuel used per
 engine, gross weight and CG, the pump and valve commands of the type's feed and transfer
 sequence, the alerts, the leak monitor and the jettison state. The type's numbers are data:
-the layout (``fuel_layouts/<type>.yaml``, the proposed ``fuel_system:`` section) and the
+the layout (the ``fuel_system:`` section of ``ros2_ws/aircraft/<type>.yaml``) and the
 schedule (``schedules/<type>.yaml``).
 
 Quantity: per tank, probe volume x density (its own densitometer when it reads, else the
@@ -48,14 +48,12 @@ from typing import Mapping, Sequence
 
 import yaml
 
-from flight_model.fuel_system import (DataReader, FuelCommands, FuelLayout, FuelLayoutError, build_layout,
-                                      load_layout_file)
+from avionics_common.fuel_layout import DataReader, FuelCommands, FuelLayout, FuelLayoutError, load_type_layout
 
 __all__ = ["FlightState", "FcmcInputs", "FcmcResult", "Alerts", "FuelManagement", "Schedule", "load_layout",
-           "load_schedule", "ScheduleError", "LAYOUT_DIR", "SCHEDULE_DIR"]
+           "load_schedule", "ScheduleError", "SCHEDULE_DIR"]
 
 FT = 0.3048
-LAYOUT_DIR = Path(__file__).parent / "fuel_layouts"
 SCHEDULE_DIR = Path(__file__).parent / "schedules"
 
 
@@ -65,28 +63,8 @@ class ScheduleError(FuelLayoutError):
 
 # ============================================================================ data
 def load_layout(aircraft: str) -> FuelLayout:
-    """The type's layout: the ``fuel_system:`` section of ``ros2_ws/aircraft/<type>.yaml`` when
-    it has one, else the proposed section in ``fuel_layouts/<type>.yaml``; checked against the
-    type's ``fuel.usable_capacity_l`` when the type file is there."""
-    type_total = None
-    try:
-        from avionics_bus.config import workspace_dir
-
-        path = workspace_dir() / "aircraft" / f"{aircraft}.yaml"
-    except Exception:  # noqa: BLE001 - no workspace: the package's own data only
-        path = None
-    if path is not None and path.exists():
-        with open(path) as fh:
-            doc = yaml.safe_load(fh) or {}
-        fuel = doc.get("fuel") if isinstance(doc, Mapping) else None
-        if isinstance(fuel, Mapping):
-            type_total = fuel.get("usable_capacity_l")
-        if isinstance(doc, Mapping) and "fuel_system" in doc:
-            return build_layout(doc["fuel_system"], type_name=aircraft, file=path.name, type_total_l=type_total)
-    local = LAYOUT_DIR / f"{aircraft}.yaml"
-    if not local.exists():
-        raise FuelLayoutError(f"no fuel_system layout for aircraft {aircraft!r}")
-    return load_layout_file(local, type_total)
+    """The type's layout: the ``fuel_system:`` section of ``ros2_ws/aircraft/<type>.yaml``."""
+    return load_type_layout(aircraft)
 
 
 @dataclass(frozen=True)

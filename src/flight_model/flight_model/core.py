@@ -38,6 +38,8 @@ from .cockpit import read_cockpit
 from .crew import Crew
 from .dynamics import Controls, Dynamics, Runway, _feed_groups
 from .engines import Engines
+from .fuel_system import FAILURE_KINDS as FUEL_FAILURE_KINDS
+from .fuel_system import FuelCommands, FuelSystem
 from .imu import ImuTruth, TruthState, make_iru_errors
 from .mcp import Mcp
 from .phases import PhaseTracker
@@ -46,7 +48,6 @@ from .sensors import (
     FT,
     NM,
     DmeInterrogator,
-    FuelProbes,
     IlsInstallation,
     IlsReceiver,
     PitotStaticLine,
@@ -66,7 +67,11 @@ HOSTED_FAILURE_KINDS = {
     "dme": {"total": "the DME sends no computed data"},
     "vor": {"total": "the VOR receiver sends no computed data"},
     "bcu": {"autobrake_fault": "the autobrake is inoperative (it disarms; the crew brakes with the pedals)"},
+    "fsib": dict(FUEL_FAILURE_KINDS),   # the fuel system behind the interface box (also "fuel:" in a spec)
 }
+FUEL_STEP_FRAMES = 10       # the fuel system steps at 5 Hz (its sensors are read at 200 ms)
+FLAMEOUT_FRACTION = 0.5     # an engine given less than this share of its demand flames out
+GLIDE_LIMIT_S = 1200.0      # after every engine flamed out the flight ends on the ground or after this
 IRU_SIDES = ("l", "c", "r")
 
 
@@ -218,7 +223,15 @@ class Plant:
         if zfw + fuel > self.perf.masses.mtow:
             raise ValueError(f"take-off mass {zfw + fuel:.0f} kg is above the {self.perf.type} MTOW "
                              f"{self.perf.masses.mtow:.0f} kg")
-        self.tanks0 = load_fuel(self.perf, fuel)
+        # the fuel system (``fuel_system:`` of the type file); its loading order fills the tanks
+        self.fuel = FuelSystem(self.perf.fuel_layout, seed=self.seed)
+        self.fuel.load_total(fuel)
+        self.tanks0 = list(self.fuel.tank_kg)
+        self.fuel_commands: FuelCommands | None = None    # the master FCMC's last commands
+        self._fuel_demand_kg = [0.0] * len(self.perf.fuel_layout.engines)
+        self._fuel_provisional_kg = 0.0
+        self._fuel_frames = 0
+        self.flamed_out: list[dict] = []                  # engines whose feed ran dry
         self.loading = {"cruise_altitude_ft": cruise_ft, "cost_index": float(params.cost_index),
                         "zfw_kg": zfw, "fuel_kg": fuel}
         # the cockpit's panels and the crew
@@ -234,7 +247,6 @@ class Plant:
         self.dme = {n: DmeInterrogator(self.seed, n) for n in ("dme_1", "dme_2")}
         self.vor = {n: VorReceiver(self.seed, n) for n in ("vor_1", "vor_2")}
         self.pitot = {n: PitotStaticLine(self.seed, n) for n in ("pitot_static_1", "pitot_static_2", "pitot_static_3")}
-        self.probes = FuelProbes(self.seed, len(self.perf.tanks))
         self.arrival_ils = ils_of(arr)
         self.departure_ils = ils_of(dep)
         self.ils_tuned = "departure"
@@ -265,6 +277,8 @@ class Plant:
     # ---------------------------------------------------------------- failures
     def apply_failure(self, f) -> None:
         self.failures[(f.unit, f.kind)] = f
+        if f.unit in ("fsib_1", "fuel") and f.kind in FUEL_FAILURE_KINDS:
+            self.fuel.apply_failure(f)
         if f.unit.startswith("eec_"):
             self.engines.fail(int(f.unit.split("_")[1]) - 1, f.kind)
         for group in (self.ra, self.ils, self.dme, self.vor):
@@ -275,6 +289,8 @@ class Plant:
 
     def clear_failure(self, f) -> None:
         self.failures.pop((f.unit, f.kind), None)
+        if f.unit in ("fsib_1", "fuel") and f.kind in FUEL_FAILURE_KINDS:
+            self.fuel.clear_failure(f)
         for group in (self.ra, self.ils, self.dme, self.vor):
             if f.unit in group and f.kind == "total":
                 group[f.unit].failed = False
@@ -365,7 +381,9 @@ class Plant:
             for name, line in self.pitot.items():
                 channels[name] = line.sample(s.pressure_pa, pt, s.temperature_k, mach)
         if "fuel_probes" in due:
-            channels["fuel_probes"] = self.probes.sample(list(s.fuel_by_tank_kg), 8)
+            channels["fuel_probes"] = self.fuel.probe_readings()
+        if "fsib_1" in due:
+            units["fsib_1"] = self.fuel.discretes()
         return PlantOutputs(units=units, channels=channels)
 
     @property
@@ -535,7 +553,9 @@ class Plant:
         brakes = self.bcu.step(dt, s.weight_on_wheels, s.ground_speed_m_s, levers)
         self.controls = Controls(pitch, roll, levers, lv.flap_lever, lv.gear_down, lv.speedbrake, brakes)
         self.engine_out = self.engines.step(self.controls.thrust_lever, air, s.mach, dt, weight_on_wheels=s.on_ground)
-        self.state = self.dyn.step(self.controls, self.engine_out.thrust_n, self.engine_out.fuel_flow_kg_s, dt)
+        removed, tanks = self._step_fuel(inputs, self.engine_out.fuel_flow_kg_s, dt)
+        self.state = self.dyn.step(self.controls, self.engine_out.thrust_n, self.engine_out.fuel_flow_kg_s, dt,
+                                   fuel_removed_kg=removed, fuel_by_tank_kg=tanks)
         self._update_imu(dt)
         if scan:
             self._mark_phase(cockpit)
@@ -544,6 +564,67 @@ class Plant:
         self._rest_s = self._rest_s + dt if at_rest else 0.0
         if at_rest and (self.phase == "stopped" or self._rest_s >= REST_WITHOUT_FMC_S):
             self.finished = True
+        if self._all_flamed_out() and (s.on_ground or s.t_s - self.flamed_out[-1]["time_s"] > GLIDE_LIMIT_S):
+            self.finished = True          # fuel exhaustion: on the ground (or gliding too long to follow)
+
+    def _fuel_commands(self, inputs) -> FuelCommands:
+        """The pump and valve commands of the FCMC whose master bit is set; while none is
+        (start-up, a hand-over) the last ones; before the first word every boost pump on and
+        every crossfeed open (what the crew sets before engine start)."""
+        if "fuel_commands" in inputs:
+            lay = self.fuel.layout
+            for _, view in inputs["fuel_commands"].items():
+                pumps, valves = view.value("fuel_pump_commands"), view.value("fuel_valve_commands")
+                if pumps and valves and pumps.get("master") and valves.get("master"):
+                    self.fuel_commands = FuelCommands.from_masks(lay, pumps.get("on", 0), valves.get("open", 0))
+                    break
+        if self.fuel_commands is None:
+            lay = self.fuel.layout
+            self.fuel_commands = FuelCommands.of((p.name for p in lay.pumps if p.kind == "boost"),
+                                                 (e.crossfeed for e in lay.engines if e.crossfeed))
+        return self.fuel_commands
+
+    def _step_fuel(self, inputs, demand_kg_s, dt: float):
+        """The fuel system every ``FUEL_STEP_FRAMES`` frames with the engines' mean demand;
+        between its steps the weight equation takes the demand, and at its step the rest of
+        what left (leaks, jettison, a shortfall) so that the mass follows the tanks exactly.
+        An engine given less than ``FLAMEOUT_FRACTION`` of its demand flames out."""
+        for i, q in enumerate(demand_kg_s):
+            self._fuel_demand_kg[i] += q * dt
+        self._fuel_frames += 1
+        if self._fuel_frames < FUEL_STEP_FRAMES:
+            burn = sum(demand_kg_s) * dt
+            self._fuel_provisional_kg += burn
+            return burn, None
+        span = self._fuel_frames * dt
+        mean = [q / span for q in self._fuel_demand_kg]
+        fs = self.fuel
+        delivered = fs.step(span, mean, self._fuel_commands(inputs))
+        removed = fs.removed_last_kg - self._fuel_provisional_kg
+        self._fuel_demand_kg = [0.0] * len(mean)
+        self._fuel_provisional_kg = 0.0
+        self._fuel_frames = 0
+        for i, (want, got) in enumerate(zip(mean, delivered)):
+            if want > 1e-3 and got < FLAMEOUT_FRACTION * want and self.engine_out.state[i] == "running":
+                self.engines.fail(i, "flameout")
+                self.flamed_out.append({"engine": i + 1, "time_s": round(self.state.t_s, 1), "at": _clock(self.state.t_s),
+                                        "tank": fs.layout.engines[i].tank})
+        return removed, fs.tank_kg
+
+    def _all_flamed_out(self) -> bool:
+        return len({f["engine"] for f in self.flamed_out}) >= self.engines.n
+
+    def ended(self) -> str:
+        """How the flight ended (or is ending): landed and stopped, all engines flamed out
+        (fuel exhaustion), or still going."""
+        if self._all_flamed_out():
+            return "fuel exhaustion: all engines flamed out"
+        if self.flamed_out:
+            return ("landed and stopped" if self.finished else "not finished") + \
+                f" (fuel starvation: engine {', '.join(str(f['engine']) for f in self.flamed_out)} flamed out)"
+        if self.finished:
+            return "landed and stopped"
+        return "not finished"
 
     # ---------------------------------------------------------------- reports
     def status(self) -> dict:
@@ -562,12 +643,16 @@ class Plant:
                    "distance_nm": round((b.distance_m - a.distance_m) / NM, 2),
                    "fuel_kg": round(b.fuel_used_kg - a.fuel_used_kg, 1)} for a, b in zip(marks, marks[1:])]
         td = s.touchdown
-        out = {"completed": self.finished, "aircraft": self.perf.type, "route": self.params.route,
+        out = {"completed": self.finished and not self._all_flamed_out(), "aircraft": self.perf.type, "route": self.params.route,
                "seed": self.seed, "phases": phases, "total_time_s": round(s.t_s, 1),
                "trip_fuel_kg": round(s.fuel_used_kg, 1), "distance_nm": round(s.ground_distance_m / NM, 2),
                "flown_by": [dict(x) for x in self.flown], "alerts": [dict(a) for a in self.alerts],
                "normal_alerts": [dict(a) for a in self.normal_alerts], "crew": [list(x) for x in self.crew.log],
-               "loading": dict(self.loading)}
+               "loading": dict(self.loading), "ended": self.ended(),
+               "fuel": {"jettisoned_kg": round(self.fuel.jettisoned_kg, 1), "leaked_kg": round(self.fuel.leaked_kg, 1),
+                        "remaining_kg": round(self.fuel.fuel_kg, 1),
+                        "tanks_kg": {t.name: round(m, 1) for t, m in zip(self.fuel.layout.tanks, self.fuel.tank_kg)},
+                        "flameouts": [dict(f) for f in self.flamed_out]}}
         if td is not None:
             takeoff_mass = self.loading["zfw_kg"] + self.loading["fuel_kg"]
             out["touchdown"] = {"runway": td.runway.name if td.runway else None,

@@ -24,8 +24,11 @@ state. Physics after chapter 3 of the seed thesis, converted to SI:
   Design: A Conceptual Approach", eq. 12.61: K_eff / K = 33 (h/b)^1.5 / (1 + 33 (h/b)^1.5),
   h the wing's height above the ground, b the span). Speedbrakes / ground spoilers also
   lower CL at a given alpha (``speedbrake_delta_cl_full``).
-* Weight equation (eqs. 3.26-3.28): dm/dt = -sum(fuel flow); the engines' flows are taken
-  from the tanks in ``FUEL_FEED_ORDER`` and the mass falls by exactly sum(flow) * dt.
+* Weight equation (eqs. 3.26-3.28): dm/dt = -(fuel that leaves the aircraft). In the plant
+  the fuel system (``fuel_system.FuelSystem``) says what left and what each tank holds
+  (``step(..., fuel_removed_kg=, fuel_by_tank_kg=)``); used alone (tests, the pilot's
+  predictions) the engines' flows are taken from the tanks in ``FUEL_FEED_ORDER`` and the
+  mass falls by exactly sum(flow) * dt.
 * Angle of attack from the attitude: with no sideslip the body x axis is the velocity
   rotated up by alpha in the plane of symmetry, so (third row of C_b^n)::
 
@@ -726,8 +729,12 @@ class Dynamics:
         return vn / (rn + h), ve / ((re + h) * math.cos(lat))
 
     # ------------------------------------------------------------------ the step
-    def step(self, controls: Controls, engines_thrust_n, fuel_flow_kg_s, dt: float) -> AircraftState:
-        """Advance one frame of ``dt`` seconds; returns the new truth state."""
+    def step(self, controls: Controls, engines_thrust_n, fuel_flow_kg_s, dt: float,
+             fuel_removed_kg: float | None = None, fuel_by_tank_kg=None) -> AircraftState:
+        """Advance one frame of ``dt`` seconds; returns the new truth state. ``fuel_removed_kg``
+        and ``fuel_by_tank_kg``: the fuel system's account of this frame (what left the
+        aircraft, what the tanks now hold, in ``perf.tanks`` order); without them the engines'
+        flows are burned in feed order."""
         if self._state is None:
             raise RuntimeError("Dynamics.step before reset_on_runway / reset_in_flight")
         T = self._check_controls(controls, engines_thrust_n, fuel_flow_kg_s, dt)
@@ -737,7 +744,12 @@ class Dynamics:
         for q in fuel_flow_kg_s:
             ff += q
         m0 = self._mass
-        burn = self._burn(ff * dt)
+        if fuel_removed_kg is None:
+            burn = self._burn(ff * dt)
+        else:
+            burn = float(fuel_removed_kg)
+            if fuel_by_tank_kg is not None:
+                self._fuel = [float(x) for x in fuel_by_tank_kg]
         m1 = m0 - burn
         self._mass = m1
         self._fuel_used += burn

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 from flight_model.fuel_system import FuelSystem
 
-from .fuel_management import FcmcInputs, FlightState, FuelManagement, load_layout, load_schedule
+from fcmc_node.fuel_management import FcmcInputs, FlightState, FuelManagement, load_layout, load_schedule
 
 FT = 0.3048
 DEG = 0.017453292519943295
