@@ -30,6 +30,7 @@ masses:
   mlw_kg: 190000
   mtow_kg: 275000
   mrw_kg: 275900
+  zfw_cg_mac: 0.27          # typical zero-fuel CG, fraction of the MAC: estimated mid-envelope (no weight-and-balance manual at hand)
 
 geometry:
   source: 'wing reference area 361.6 m2, span 60.30 m (AC sec. 2-2 / Jane''s); MAC 7.26 m (Airbus weight-and-balance reference chord, same in OpenAP a343.yml); sweep 29.7 deg and mean t/c 0.11 from OpenAP a343.yml'

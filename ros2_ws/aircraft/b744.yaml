@@ -29,6 +29,7 @@ masses:
   mlw_kg: 285763
   mtow_kg: 396893
   mrw_kg: 397800          # max taxi 877,000 lb, D6-58326-1 sec. 2.1.1
+  zfw_cg_mac: 0.25          # typical zero-fuel CG, fraction of the MAC: estimated mid-envelope (no weight-and-balance manual at hand)
 
 geometry:
   source: 'D6-58326-1 sec. 2.1/2.2 (wing area 5,650 ft2 with the -400 tip extension, span 211 ft 5 in); MAC 327.78 in (747 weight-and-balance reference chord, LEMAC at BS 1339.9); sweep and mean t/c from OpenAP data/aircraft/b744.yml'

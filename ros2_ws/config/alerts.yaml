@@ -244,23 +244,27 @@ messages:
   - {number: 78, per: adc, text: 'HEAT P/S {S}', level: ADVISORY, ata: 30, delay_s: 2, latching: no,
      condition: 'adc{n}_probe_heat_fault', note: 'the ADC reports its probe heat failed'}
 
-  # ------------------------------------------------------------------ fuel (FCMC being built: signals None until then)
+  # ------------------------------------------------------------------ fuel (the FCMCs' fuel_alerts word, or the EICAS's own check)
   - {number: 90, text: FUEL QTY LOW, level: CAUTION, ata: 28, delay_s: 10, latching: no,
-     condition: 'min(fuel_main1_kg, fuel_main2_kg, fuel_main3_kg, fuel_main4_kg) <= 900',
-     note: 'any main tank <= 900 kg (2,000 lb); delay unconfirmed'}
+     condition: 'fcmc_qty_low or min(fuel_main1_kg, fuel_main2_kg, fuel_main3_kg, fuel_main4_kg) <= 900',
+     note: 'any main tank <= 900 kg (2,000 lb), from the FCMC or the tank quantities; delay unconfirmed'}
   - {number: 91, text: FUEL IMBAL 1-4, level: ADVISORY, ata: 28, delay_s: 30, latching: no,
-     condition: abs(fuel_main1_kg - fuel_main4_kg) > 1360, clear: abs(fuel_main1_kg - fuel_main4_kg) < 450,
+     condition: fcmc_imbal_a or abs(fuel_main1_kg - fuel_main4_kg) > 1360, clear: abs(fuel_main1_kg - fuel_main4_kg) < 450,
      note: 'differ 1,360 kg (3,000 lb), clears below 450 kg (1,000 lb); delay unconfirmed'}
   - {number: 92, text: FUEL IMBAL 2-3, level: ADVISORY, ata: 28, delay_s: 30, latching: no,
-     condition: abs(fuel_main2_kg - fuel_main3_kg) > 2720, clear: abs(fuel_main2_kg - fuel_main3_kg) < 450,
+     condition: fcmc_imbal_b or abs(fuel_main2_kg - fuel_main3_kg) > 2720, clear: abs(fuel_main2_kg - fuel_main3_kg) < 450,
      note: 'differ 2,720 kg (6,000 lb), clears below 450 kg; delay unconfirmed'}
   - {number: 93, per: engine, text: 'FUEL PRESS ENG {n}', level: CAUTION, ata: 28, delay_s: 5, latching: no,
      condition: 'fuel_press_eng{n}_low', note: 'suction feed; delay unconfirmed'}
   - {number: 97, text: '>X FEED CONFIG', level: ADVISORY, ata: 28, delay_s: 5, latching: no,
      condition: xfeed_config_fault, note: 'delay unconfirmed'}
   - {number: 98, text: FUEL LEAK, level: CAUTION, ata: 28, delay_s: 60, latching: yes,
-     condition: not on_ground and fuel_at_start_kg - fuel_on_board_kg - fuel_used_kg > 3500,
-     note: 'fuel on board vs fuel at engine start less fuel used; 3,500 kg is the A330 FWC threshold (unconfirmed for the 747); text project'}
+     condition: fcmc_fuel_leak or (not on_ground and fuel_at_start_kg - fuel_on_board_kg - fuel_used_kg > 3500),
+     note: 'the FCMC leak monitor (fcmc_node/fuel_management.py), or fuel on board vs fuel at engine start less fuel used; 3,500 kg is the A330 FWC threshold (unconfirmed for the 747); text project'}
+  - {number: 102, text: FUEL JETT SYS, level: ADVISORY, ata: 28, delay_s: 5, latching: no,
+     condition: fcmc_jett_sys, note: 'jettison system fault (FCMC); delay project'}
+  - {number: 103, text: '>FUEL PUMP/VALVE', level: ADVISORY, ata: 28, delay_s: 5, latching: no,
+     condition: fcmc_pump_disagree or fcmc_valve_disagree, note: 'a pump or valve against its command (FCMC); text and delay project'}
   - {number: 99, text: FMC FUEL DISAGREE, level: ADVISORY, ata: 28, delay_s: 30, latching: no,
      condition: abs(fmc_fuel_kg - fuel_on_board_kg) > 4080, note: 'FMC calculated vs totalizer differ 4,080 kg (9,000 lb); delay project'}
   - {number: 100, per: fcmc, text: 'FCMC {n} FAULT', level: ADVISORY, ata: 28, delay_s: 2, latching: no,

@@ -433,6 +433,9 @@ class AircraftPerformance:
         self._mlw = sec.number("mlw_kg", low=0, low_open=True)
         self._mtow = sec.number("mtow_kg", low=0, low_open=True)
         self._mrw = sec.number("mrw_kg", low=0, low_open=True, required=False)
+        # the loadsheet's zero-fuel CG the crew enters (fraction of the MAC); estimated per type
+        zcg = sec.number("zfw_cg_mac", low=0.0, high=0.6, required=False)
+        self.zfw_cg_mac = 0.25 if zcg is None else zcg
         if self._mzfw > self._mtow:
             raise sec.error("mzfw_kg", f"must not exceed {sec.key('mtow_kg')} = {self._mtow:g}")
         if self._mlw > self._mtow:

@@ -86,6 +86,13 @@ def _port(inputs, name):
     return inputs[name] if name in inputs else None
 
 
+# signals from the FCMC's fuel_alerts word (signals.py): signal -> field
+FCMC_ALERT_SIGNALS = {"fcmc_qty_low": "qty_low", "fcmc_imbal_a": "imbalance_a", "fcmc_imbal_b": "imbalance_b",
+                      "fcmc_imbal_c": "imbalance_c", "fcmc_xfeed_config": "xfeed_config", "fcmc_fuel_leak": "leak",
+                      "fcmc_jett_sys": "jettison_system", "fcmc_low_level": "low_level",
+                      "fcmc_pump_disagree": "pump_disagree", "fcmc_valve_disagree": "valve_disagree"}
+
+
 def _source(view, source):
     """One source's view of a port (``select: each`` or ``best``), or None."""
     if view is None:
@@ -405,10 +412,19 @@ class EicasCore:
             if fob is None:
                 fob = _value(v, "fuel_on_board")
         s["fuel_on_board_kg"] = fob
+        alerts = None                             # the master-first FCMC's fuel_alerts word
+        for n in FCMC_UNITS:
+            r = _reading(_source(port, f"fcmc_{n}"), "fuel_alerts")
+            if r is not None and r.ok and r.value is not None:
+                alerts = r.value
+                break
+        press = None if alerts is None else int(alerts.get("press_eng", 0))
         for n in ENGINES:
-            s[f"fuel_main{n}_kg"] = None          # FCMC tank labels: not defined yet
-            s[f"fuel_press_eng{n}_low"] = None
-        s["xfeed_config_fault"] = None
+            s[f"fuel_main{n}_kg"] = None          # tank quantities: not on the EICAS port
+            s[f"fuel_press_eng{n}_low"] = None if press is None else bool(press >> (n - 1) & 1)
+        for sig, fld in FCMC_ALERT_SIGNALS.items():
+            s[sig] = _field(alerts, fld)
+        s["xfeed_config_fault"] = s["fcmc_xfeed_config"]
         if self._fuel_started and self._fuel_at_start is None and fob is not None:
             self._fuel_at_start = fob + self._fuel_used_kg
         s["fuel_at_start_kg"] = self._fuel_at_start

@@ -49,6 +49,9 @@ def cruise_signals() -> dict:
     for n in FCMC_UNITS:
         s[f"fcmc{n}_fault"] = False
     s.update(fuel_on_board_kg=100000.0, fuel_used_kg=50000.0, fuel_at_start_kg=150000.0, xfeed_config_fault=False)
+    s.update({name: False for name in ("fcmc_qty_low", "fcmc_imbal_a", "fcmc_imbal_b", "fcmc_imbal_c", "fcmc_xfeed_config",
+                                       "fcmc_fuel_leak", "fcmc_jett_sys", "fcmc_low_level", "fcmc_pump_disagree",
+                                       "fcmc_valve_disagree")})
     for n in ENGINES:
         s[f"fuel_main{n}_kg"] = 20000.0
         s[f"fuel_press_eng{n}_low"] = False

@@ -183,8 +183,15 @@ def _build() -> dict[str, Signal]:
     for n in ENGINES:
         add(f"fuel_main{n}_kg", NUMBER, f"main tank {n} quantity, kg", "none yet (FCMC tank labels)")
         add(f"fuel_press_eng{n}_low", BOOL, f"engine {n} suction feed: both its main pumps low, crossfeed closed",
-            "none yet (FCMC pump word)")
-    add("xfeed_config_fault", BOOL, "crossfeed valves against the schedule (FCMC)", "none yet (FCMC)")
+            "fuel.fuel_alerts.press_eng")
+    add("xfeed_config_fault", BOOL, "crossfeed valves against the schedule (FCMC)", "fuel.fuel_alerts.xfeed_config")
+    for name, meaning in (("fcmc_qty_low", "FUEL QTY LOW"), ("fcmc_imbal_a", "the schedule's first imbalance (747: 1-4)"),
+                          ("fcmc_imbal_b", "the second imbalance (747: 2-3)"), ("fcmc_imbal_c", "the third imbalance"),
+                          ("fcmc_xfeed_config", "X FEED CONFIG"), ("fcmc_fuel_leak", "FUEL LEAK (leak monitor)"),
+                          ("fcmc_jett_sys", "FUEL JETT SYS"), ("fcmc_low_level", "a low-level float switch dry"),
+                          ("fcmc_pump_disagree", "a pump against its command"),
+                          ("fcmc_valve_disagree", "a valve against its command")):
+        add(name, BOOL, f"FCMC fuel alert: {meaning}", "fuel.fuel_alerts")
     add("fuel_used_kg", NUMBER, "fuel burnt since the first engine start (integrated EEC fuel flows), kg",
         "derived")
     add("fuel_at_start_kg", NUMBER, "fuel on board at the first engine start, kg", "derived")

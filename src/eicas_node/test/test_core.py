@@ -240,7 +240,7 @@ def test_make_core_from_flight_params():
     c = make_core("eicas", types.SimpleNamespace(aircraft="b744"))
     assert c.takeoff_flap_detents == {3, 4} and c.limits.model == "CF6-80C2B1F"
     assert {"irs_l", "adc_2", "fcc_c", "fmc_r", "eec_4", "gpws", "xpdr_1"} <= c.monitored
-    assert "fcmc_1" not in c.monitored   # not built: its silence is no failure
+    assert "fcmc_1" in c.monitored       # built: its silence is a failure
     a = make_core("eicas", types.SimpleNamespace(aircraft="a343"))
     assert a.limits.model == "CFM56-5C4" and a.takeoff_flap_detents
 

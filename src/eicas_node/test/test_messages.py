@@ -58,6 +58,8 @@ DRIVERS = [
     (r"X_FEED_CONFIG", "cruise", {"xfeed_config_fault": True}, {"xfeed_config_fault": False}),
     (r"FUEL_LEAK", "cruise", {"fuel_on_board_kg": 96499.9}, {"fuel_on_board_kg": 96500.1}),
     (r"FMC_FUEL_DISAGREE", "cruise", {"fmc_fuel_kg": 104080.1}, {"fmc_fuel_kg": 104079.9}),
+    (r"FUEL_JETT_SYS", "cruise", {"fcmc_jett_sys": True}, {"fcmc_jett_sys": False}),
+    (r"FUEL_PUMP_VALVE", "cruise", {"fcmc_pump_disagree": True}, {"fcmc_pump_disagree": False}),
     (r"FCMC_(?P<n>\d)_FAULT", "cruise", {"fcmc{n}_fault": True}, {"fcmc{n}_fault": False}),
     (r"GND_PROX_SYS", "cruise", {"gpws_fault": True}, {"gpws_fault": False}),
     (r"TRANSPONDER_(?P<u>[LR])", "cruise", {"xpdr_{u}_fault": True}, {"xpdr_{u}_fault": False}),

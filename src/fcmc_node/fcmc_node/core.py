@@ -26,7 +26,7 @@ from __future__ import annotations
 from avionics_bus.a429 import Status
 from avionics_bus.runner import Out
 
-from .fuel_management import (FcmcInputs, FcmcResult, FlightState, FuelManagement, load_layout, load_schedule)
+from .fuel_management import FcmcInputs, FcmcResult, FlightState, FuelManagement, load_layout, load_schedule
 
 FAILURE_KINDS = {
     "total": "computer failure: every label failure warning, the other FCMC becomes master",

@@ -14,9 +14,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-from flight_model.fuel_system import FuelSystem
-
 from fcmc_node.fuel_management import FcmcInputs, FlightState, FuelManagement, load_layout, load_schedule
+from flight_model.fuel_system import FuelSystem
 
 FT = 0.3048
 DEG = 0.017453292519943295

@@ -1,15 +1,16 @@
-"""FCMC core on the test bed: today's wiring (FOB, GW, CG from the 8-field probe channel) and
-the proposed wiring (closed loop with the fuel system model through the interface box and
-the command words; master failure with the standby's outputs continuing without a gap)."""
+"""FCMC core on the test bed with the project's wiring: FOB, GW, CG from the probe channel,
+the closed loop with the fuel system model through the interface box and the command
+words, and a master failure with the standby's outputs continuing without a gap."""
 import pytest
 
 from avionics_bus.a429 import Status, label_bits
+from avionics_bus.config import load_wiring
 from avionics_bus.failures import Failure, parse_fault
 from avionics_bus.testbed import TestBed
-from flight_model.fuel_system import FuelCommands, FuelSystem
+from avionics_common.fuel_layout import FuelCommands
 from fcmc_node.core import FAILURE_KINDS, TAKEOVER_S, FcmcCore, make_core
 from fcmc_node.fuel_management import FuelManagement, load_layout, load_schedule
-from fcmc_node.proposal import proposed_wiring
+from flight_model.fuel_system import FuelSystem
 
 
 class Params:
@@ -35,7 +36,7 @@ def add_sources(bed, fs, zfw_cg=None):
     bed.with_source("fmc_l", lambda t: entries).with_source("fmc_r", lambda t: entries)
 
 
-def test_fob_gw_cg_on_todays_wiring_and_label_table():
+def test_fob_gw_cg_from_the_probes():
     fs = model()
     lay = fs.layout
     cmd = FuelCommands.of([p.name for p in lay.pumps if p.kind == "boost"] + ["ctr_l", "ctr_r"],
@@ -46,12 +47,13 @@ def test_fob_gw_cg_on_todays_wiring_and_label_table():
         while clock["t"] < t - 1e-9:
             fs.step(0.2, [0.8] * 4, cmd)
             clock["t"] += 0.2
-        return fs.legacy_probe_readings()
+        return fs.probe_readings()
 
     core = make_core("fcmc_1", Params)
-    assert "master" not in core.label_fields["fcmc_status"]       # today's table: the field is left out
+    assert "master" in core.label_fields["fcmc_status"]
     bed = TestBed().with_unit("fcmc_1", core).with_channel("fuel_probes", probes)
     add_sources(bed, fs)
+    bed.with_source("fsib_1", lambda t: fs.discretes())
     bed.run(120)
     fob = bed.value("fcmc_1", "fuel_on_board")
     assert fob == pytest.approx(fs.fuel_kg, rel=0.005)
@@ -72,8 +74,8 @@ def decode(wiring, unit, msg, label):
 
 
 @pytest.fixture()
-def proposed(tmp_path):
-    return proposed_wiring(tmp_path)
+def proposed():
+    return load_wiring()
 
 
 def closed_loop_bed(wiring, fs):

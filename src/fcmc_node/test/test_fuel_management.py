@@ -5,11 +5,21 @@ import math
 
 import pytest
 import yaml
+from fuel_loop import fcmc_inputs, run_flight
 
-from flight_model.fuel_system import FuelLayoutError, FuelSystem
-from fcmc_node.fuel_management import (SCHEDULE_DIR, _lerp_table, FcmcInputs, FlightState, FuelManagement, ScheduleError,
-                                       build_schedule, load_layout, load_schedule)
-from fcmc_node.loop import fcmc_inputs, run_flight
+from avionics_common.fuel_layout import FuelLayoutError
+from fcmc_node.fuel_management import (
+    SCHEDULE_DIR,
+    FcmcInputs,
+    FlightState,
+    FuelManagement,
+    ScheduleError,
+    _lerp_table,
+    build_schedule,
+    load_layout,
+    load_schedule,
+)
+from flight_model.fuel_system import FuelSystem
 
 DEG = math.pi / 180
 
@@ -91,10 +101,10 @@ def test_747_tanks_empty_in_the_published_order(flight_744, b744):
 def test_a340_trim_tank_moves_the_cg_aft_in_cruise_and_empties_before_the_approach(flight_343, a343):
     lay, sch = a343
     tr = flight_343
-    t, ph = tr.t, tr.phase
+    ph = tr.phase
     trim = series(tr, "trim", lay)
     ctr, inner_l, outer_l = series(tr, "center", lay), series(tr, "inner_left", lay), series(tr, "outer_left", lay)
-    k_cruise = ph.index("cruise")
+    assert "cruise" in ph
     k_desc = ph.index("descent")
     k_app = ph.index("approach")
     assert trim[0] == 0.0 and max(trim[:k_desc]) > 3000.0

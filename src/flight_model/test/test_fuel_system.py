@@ -8,10 +8,16 @@ from pathlib import Path
 import pytest
 import yaml
 
-from flight_model.fuel_system import (FuelCommands, FuelLayoutError, FuelSystem, build_layout, load_layout_file,
-                                      probe_channel_fields)
+from flight_model.fuel_system import (
+    FuelCommands,
+    FuelLayoutError,
+    FuelSystem,
+    build_layout,
+    load_layout_file,
+    probe_channel_fields,
+)
 
-LAYOUTS = Path(__file__).resolve().parents[2] / "fcmc_node" / "fcmc_node" / "fuel_layouts"   # proposed sections
+LAYOUTS = Path(__file__).resolve().parents[3] / "ros2_ws" / "aircraft"   # the type files
 
 
 class F:  # a failure as the schedule delivers it

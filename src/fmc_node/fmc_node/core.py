@@ -93,8 +93,12 @@ LABELS = ("fmc_latitude", "fmc_longitude", "set_latitude", "set_longitude", "dis
           "desired_track", "cross_track_distance", "vertical_deviation", "roll_command", "target_altitude",
           "target_airspeed", "target_mach", "target_vertical_speed", "gross_weight", "zero_fuel_weight",
           "actual_navigation_performance", "required_navigation_performance", "n1_limit", "vref", "v2", "vr",
-          "v1", "fmc_status")
+          "v1", "fmc_status", "zero_fuel_cg")
 CDU_RENDER_EVERY_S = 0.5
+# FUEL DISAGREE (project threshold): FCMC FOB and the FMC's calculated fuel (FOB when first
+# received minus the engines' fuel used since) apart by more than this for this long
+FUEL_DISAGREE_KG = 1000.0
+FUEL_DISAGREE_S = 60.0
 DTG_MAX_M = 3999.9 * NM
 TTG_MAX_S = 399.9 * 60.0
 
@@ -166,6 +170,10 @@ class FmcCore:
         self.fuel_on_board_kg: float | None = init.fuel_kg
         self.gross_weight_kg: float | None = init.gross_weight_kg
         self.fuel_at_takeoff_kg: float | None = None
+        self.fuel_source = "calculated"          # "fcmc" while an FCMC's FOB is received
+        self._calc_start: tuple[float, float] | None = None   # (FCMC FOB, fuel used) when first received
+        self._disagree_s = 0.0
+        self.fuel_disagree = False
         self.rnp_m = 1.0 * NM
         self._frozen: dict | None = None
         self._last_out: dict = {}
@@ -541,6 +549,7 @@ class FmcCore:
         if self.gross_weight_kg is not None:
             out["gross_weight"] = self.gross_weight_kg
         out["zero_fuel_weight"] = plan.perf.zfw_kg
+        out["zero_fuel_cg"] = self.perf.zfw_cg_mac
         out["actual_navigation_performance"] = sol.anp_m
         out["required_navigation_performance"] = self.rnp_m
         if v.phase <= gd.PHASE_CLIMB and self.gross_weight_kg is not None:
@@ -569,7 +578,23 @@ class FmcCore:
             fob_sensed = inputs["fuel"].value("fuel_on_board")
             gw_sensed = inputs["fuel"].value("gross_weight")
         p = self.plan.perf
-        self.fuel_on_board_kg = fob_sensed if fob_sensed is not None else max(0.0, p.fuel_kg - self.fuel_used_kg)
+        if fob_sensed is not None and self._calc_start is None:
+            self._calc_start = (fob_sensed, self.fuel_used_kg)
+        start_fob, start_used = self._calc_start or (p.fuel_kg, 0.0)
+        calculated = max(0.0, start_fob - (self.fuel_used_kg - start_used))
+        source = "fcmc" if fob_sensed is not None else "calculated"
+        if source != self.fuel_source and source == "calculated":
+            self.messages.append("FUEL QTY LOST-CALC")    # both FCMCs lost: the FMC's own integration
+        self.fuel_source = source
+        # FUEL DISAGREE: the FCMCs' FOB against the FMC's calculated fuel (a leak, or a gauge)
+        if fob_sensed is not None and abs(calculated - fob_sensed) > FUEL_DISAGREE_KG:
+            self._disagree_s += dt
+            if self._disagree_s >= FUEL_DISAGREE_S and not self.fuel_disagree:
+                self.fuel_disagree = True
+                self.messages.append("FUEL DISAGREE-PROG 2/2")
+        else:
+            self._disagree_s = 0.0
+        self.fuel_on_board_kg = fob_sensed if fob_sensed is not None else calculated
         self.gross_weight_kg = gw_sensed if gw_sensed is not None else p.zfw_kg + self.fuel_on_board_kg
 
     def _fuel_to_destination(self) -> float:
@@ -585,7 +610,8 @@ class FmcCore:
         sol = self.nav.solution
         return {"phase": gd.PHASE_NAMES[self.vnav.phase], "nav_source": sol.source,
                 "anp_nm": round(sol.anp_m / NM, 3), "active_waypoint": getattr(self.lnav.active_waypoint, "ident", ""),
-                "failures": ",".join(sorted(self.failures)), "mod_pending": int(self.pending is not None)}
+                "failures": ",".join(sorted(self.failures)), "mod_pending": int(self.pending is not None),
+                "fuel_source": self.fuel_source}
 
 
 def _distance(lat_rad: float, lon_rad: float, wp) -> float:
