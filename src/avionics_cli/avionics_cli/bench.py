@@ -151,6 +151,8 @@ PROVIDED = [
     ("avionics_common.bench", "bench_performance"),
     ("flight_model.bench", "bench_flight_model"),
     ("flight_model.bench", "bench_crew"),
+    ("flight_model.bench", "bench_fuel"),
+    ("fcmc_node.bench", "bench_fcmc"),
     ("adc_node.bench", "bench_adc"),
     ("irs_node.bench", "bench_strapdown"),
     ("irs_node.bench", "bench_irs"),

@@ -92,6 +92,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="inject a failure, UNIT:KIND@TIME[:KEY=VALUE,...] "
                           "(e.g. fcc_c:hardover@1200s:axis=pitch); repeatable; `./avionics faults` lists "
                           "every unit's kinds and parameters")
+    fly.add_argument("--jettison", default="", metavar="FTR_KG@TIME",
+                     help="jettison fuel to this fuel to remain from TIME (747-400), e.g. 60000@40m; "
+                          "fuel faults: fuel:leak@900s:tank=main_2,rate=60 (kg/min), fuel:pump, fuel:valve, fuel:probe")
     fly.add_argument("--ci", type=_nonneg_float, default=80.0, metavar="KG_PER_MIN",
                      help="cost index for the FMC (kg/min, default 80)")
     fly.add_argument("--fl", type=_nonneg_float, default=0.0, metavar="LEVEL",
@@ -251,7 +254,8 @@ def main(argv: list[str] | None = None) -> int:
                               drag_factor=args.drag_factor, fuel_flow_factor=args.fuel_flow_factor,
                               fmc_drag_factor=args.fmc_drag_factor, fmc_fuel_flow_factor=args.fmc_fuel_flow_factor,
                               start_time_utc=args.start_time, keep_logs=args.keep_logs, squawks=args.squawk,
-                              callsign=args.callsign, decision_height_ft=args.decision_height, terrain=args.terrain)
+                              callsign=args.callsign, decision_height_ft=args.decision_height, terrain=args.terrain,
+                              jettison=args.jettison)
             return run_fly(opts)
         if args.command == "predict":
             from fmc_node import predict_cli

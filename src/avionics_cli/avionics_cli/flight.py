@@ -61,6 +61,7 @@ class FlyOptions:
     decision_height_ft: float = 200.0
     terrain: str = ""                   # terrain features (YAML text or file)
     start_time_utc: str = ""            # the flight's date and time (default: now)
+    jettison: str = ""                  # "FTR_KG@TIME": jettison to this fuel to remain (747-400)
 
 
 def check_record_path(path: str, overwrite: bool = False) -> Path:
@@ -101,11 +102,32 @@ def prepare(opts: FlyOptions):
     if not registry.is_built(plant):
         raise FlightError(f"the plant ({plant.equipment.package}) is not built; run `make setup`")
     faults = []
+    # "fuel:KIND@..." names the fuel system (the box the plant hosts, fsib_1); --jettison is the
+    # crew's selector on both FCMCs (the master obeys it)
+    opts.faults = [("fsib_1:" + f[5:]) if f.strip().startswith("fuel:") else f for f in opts.faults]
+    if opts.jettison:
+        ftr, _, when = opts.jettison.partition("@")
+        opts.faults += [f"{u}:jettison@{when or '0s'}:ftr_kg={ftr}" for u in ("fcmc_1", "fcmc_2")]
     try:
         for spec in opts.faults:
             faults.append(parse_fault(spec))
         check_faults(faults, registry.failure_kinds(wiring), registry.failure_params(wiring))
     except FaultSpecError as exc:
+        raise FlightError(str(exc)) from None
+    try:
+        check_fuel = getattr(registry.core_module(plant), "check_fuel_faults", None)
+        if check_fuel is not None:
+            check_fuel(opts.aircraft, faults)
+        if opts.jettison:
+            ftr = float(opts.jettison.partition("@")[0])
+            from avionics_common.aircraft import load_aircraft
+
+            lay = load_aircraft(opts.aircraft).fuel_layout
+            if lay is None or not any(v.kind == "nozzle" for v in lay.valves):
+                raise ValueError(f"--jettison: the {opts.aircraft} has no fuel jettison system")
+            if ftr < 0:
+                raise ValueError(f"--jettison {opts.jettison}: the fuel to remain must not be negative")
+    except ValueError as exc:
         raise FlightError(str(exc)) from None
     for f in faults:
         if f.level == "process" and (f.unit == plant.name or wiring.units[f.unit].equipment.hosted_by):

@@ -233,8 +233,3 @@ def _label_fields() -> dict | None:
     return out
 
 
-def bench_steps(aircraft: str = "b744", seconds: float = 1800.0) -> list[dict]:
-    """Model + FCMC steps per second (see :func:`fcmc_node.loop.bench_steps`)."""
-    from .loop import bench_steps as _bench
-
-    return _bench(aircraft, seconds)

@@ -161,29 +161,3 @@ def run_flight(aircraft: str, fuel_kg: float, seed: int = 1, dt: float = 1.0, se
     return tr
 
 
-def bench_steps(aircraft: str = "b744", seconds: float = 1800.0) -> list[dict]:
-    """Model + FCMC steps per second at the FCMC's 200 ms (model stepped with it), and the
-    model alone at the plant's 20 ms frame."""
-    from flight_model.fuel_system import bench_fuel_system
-
-    fs, fm = make_pair(aircraft, 1)
-    fs.load_total(0.7 * sum(fs.capacity))
-    prof = Profile(aircraft)
-    zfw, zcg = prof.p["zfw_kg"], prof.p["zfw_cg_mac"]
-    ne = len(fs.layout.engines)
-    delivered = [0.0] * ne
-    dt = 0.2
-    n = int(seconds / dt)
-    t0 = time.perf_counter()
-    t = 0.0
-    for _ in range(n):
-        demand, flight, _ = prof.at(t, fs.fuel_kg, zfw + fs.fuel_kg, ne)
-        res = fm.step(dt, fcmc_inputs(fs, delivered, zfw, zcg, flight))
-        delivered = fs.step(dt, demand, res.commands)
-        t += dt
-    wall = time.perf_counter() - t0
-    model = bench_fuel_system(fs.layout, seconds=min(seconds, 600.0))
-    return [{"name": f"fuel model + FCMC ({aircraft}, 200 ms steps)", "value": n / wall, "unit": "steps/s",
-             "higher_is_better": True},
-            {"name": f"fuel model alone ({aircraft}, 20 ms steps)", "value": model["steps_per_s"], "unit": "steps/s",
-             "higher_is_better": True}]

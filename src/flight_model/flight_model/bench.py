@@ -105,3 +105,18 @@ def bench_crew(frames: int = 2000) -> list[dict]:
         {"name": "flight_model.Crew.step (procedures)", "value": best(lambda: plant.crew.step(cockpit, True)),
          "unit": "scans/s", "higher_is_better": True},
     ]
+
+
+def bench_fuel(aircraft: str = "b744", seconds: float = 600.0) -> list[dict]:
+    """The fuel system model's steps per second at the plant's 200 ms fuel step and at 20 ms."""
+    from avionics_common.aircraft import load_aircraft
+
+    from .fuel_system import bench_fuel_system
+
+    layout = load_aircraft(aircraft).fuel_layout
+    out = []
+    for dt in (0.2, 0.02):
+        r = bench_fuel_system(layout, seconds=seconds if dt == 0.2 else seconds / 10, dt=dt)
+        out.append({"name": f"flight_model.FuelSystem.step ({aircraft}, {dt * 1000:.0f} ms)",
+                    "value": r["steps_per_s"], "unit": "steps/s", "higher_is_better": True})
+    return out

@@ -26,6 +26,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from avionics_bus.failures import Param
 from avionics_bus.plant_runner import PlantOutputs
 from avionics_bus.runner import Channels
 from avionics_bus.units import KT
@@ -69,6 +70,20 @@ HOSTED_FAILURE_KINDS = {
     "bcu": {"autobrake_fault": "the autobrake is inoperative (it disarms; the crew brakes with the pedals)"},
     "fsib": dict(FUEL_FAILURE_KINDS),   # the fuel system behind the interface box (also "fuel:" in a spec)
 }
+# parameters of the hosted boxes' kinds (the names of tanks, pumps and valves are the
+# type's: check_fuel_faults checks them against the flight's aircraft)
+HOSTED_FAILURE_PARAMS = {
+    "fsib": {"leak": {"tank": Param("the leaking tank (the type's fuel_system.tanks)"),
+                      "rate": Param("leak rate", low=0.1, high=6000.0, unit="kg/min")},
+             "pump": {"pump": Param("the failed pump (fuel_system.pumps)")},
+             "valve": {"valve": Param("the stuck valve (fuel_system.valves)"),
+                       "position": Param("where it sticks (default: where it is)", choices=("open", "closed"))},
+             "probe": {"tank": Param("the tank whose probe reads wrong"),
+                       "error": Param("reading error, fraction of the reading", low=-1.0, high=1.0)}},
+}
+for _kind in ("eec", "ra", "ils", "dme", "vor", "bcu"):
+    HOSTED_FAILURE_PARAMS[_kind] = {k: {} for k in HOSTED_FAILURE_KINDS[_kind]}
+FUEL_UNITS = ("fsib_1",)
 FUEL_STEP_FRAMES = 10       # the fuel system steps at 5 Hz (its sensors are read at 200 ms)
 FLAMEOUT_FRACTION = 0.5     # an engine given less than this share of its demand flames out
 GLIDE_LIMIT_S = 1200.0      # after every engine flamed out the flight ends on the ground or after this
@@ -109,6 +124,19 @@ def check_flight(aircraft: str, route: str, cruise_altitude_ft: float = 0.0, zfw
                          f"{perf.masses.mtow:.0f} kg")
     if fuel_kg:
         load_fuel(perf, fuel_kg)
+
+
+def check_fuel_faults(aircraft: str, faults) -> None:
+    """Refuses (ValueError) a fuel-system fault naming a tank, pump or valve the type lacks."""
+    from avionics_common.aircraft import load_aircraft
+
+    from .fuel_system import check_failure
+
+    layout = None
+    for f in faults:
+        if f.unit in FUEL_UNITS and f.kind in FUEL_FAILURE_KINDS:
+            layout = layout or load_aircraft(aircraft).fuel_layout
+            check_failure(layout, f)
 
 
 def make_plant(params) -> "Plant":
@@ -277,7 +305,7 @@ class Plant:
     # ---------------------------------------------------------------- failures
     def apply_failure(self, f) -> None:
         self.failures[(f.unit, f.kind)] = f
-        if f.unit in ("fsib_1", "fuel") and f.kind in FUEL_FAILURE_KINDS:
+        if f.unit in FUEL_UNITS and f.kind in FUEL_FAILURE_KINDS:
             self.fuel.apply_failure(f)
         if f.unit.startswith("eec_"):
             self.engines.fail(int(f.unit.split("_")[1]) - 1, f.kind)
@@ -289,7 +317,7 @@ class Plant:
 
     def clear_failure(self, f) -> None:
         self.failures.pop((f.unit, f.kind), None)
-        if f.unit in ("fsib_1", "fuel") and f.kind in FUEL_FAILURE_KINDS:
+        if f.unit in FUEL_UNITS and f.kind in FUEL_FAILURE_KINDS:
             self.fuel.clear_failure(f)
         for group in (self.ra, self.ils, self.dme, self.vor):
             if f.unit in group and f.kind == "total":
