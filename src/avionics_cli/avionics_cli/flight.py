@@ -564,6 +564,8 @@ def print_summary(summary: dict, out=sys.stdout) -> None:
         how = "ended at the stop" if summary["completed"] else (
             f"stopped by --duration at {clock_text(summary['stopped_at_s'])}" if summary.get("stopped_by")
             else "did not end" + (" (interrupted)" if summary.get("interrupted") else ""))
+        if summary.get("ended") and summary["ended"] not in ("landed and stopped", "not finished"):
+            how = f"{summary['ended']}; {how}" if summary.get("stopped_by") else summary["ended"]
         line("outcome", how)
     if "total_time_s" in summary:
         line("time", clock_text(summary["total_time_s"]))
@@ -571,6 +573,12 @@ def print_summary(summary: dict, out=sys.stdout) -> None:
         line("distance", f"{summary['distance_nm']:.1f} nm")
     if "trip_fuel_kg" in summary:
         line("fuel used", f"{summary['trip_fuel_kg']:,.0f} kg")
+    fuel = summary.get("fuel") or {}
+    for f in fuel.get("flameouts") or []:
+        line("flameout", f"engine {f['engine']} at {f['at']} ({f['tank']} feed dry)")
+    for key, what in (("leaked_kg", "fuel leaked"), ("jettisoned_kg", "fuel jettisoned")):
+        if fuel.get(key):
+            line(what, f"{fuel[key]:,.0f} kg")
     for interval in summary.get("flown_by") or []:
         line("flown by", f"{interval['by']} {clock_text(interval['from_s'])}-{clock_text(interval['to_s'])}")
     td = summary.get("touchdown")
