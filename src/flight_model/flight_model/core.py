@@ -72,13 +72,32 @@ HOSTED_FAILURE_KINDS = {
 }
 # parameters of the hosted boxes' kinds (the names of tanks, pumps and valves are the
 # type's: check_fuel_faults checks them against the flight's aircraft)
+def _fuel_names() -> dict[str, tuple[str, ...]]:
+    """Tank, pump and valve names of every type's fuel system (each flight's own type is
+    checked by :func:`check_fuel_faults`)."""
+    names: dict[str, set] = {"tank": set(), "pump": set(), "valve": set()}
+    try:
+        from avionics_common.aircraft import known_aircraft, load_aircraft
+
+        for t in known_aircraft():
+            lay = load_aircraft(t).fuel_layout
+            if lay is not None:
+                names["tank"] |= set(lay.tank_index)
+                names["pump"] |= set(lay.pump_index)
+                names["valve"] |= set(lay.valve_index)
+    except Exception:  # noqa: BLE001 - no workspace: the names are checked per flight only
+        pass
+    return {k: tuple(sorted(v)) for k, v in names.items()}
+
+
+_FUEL_NAMES = _fuel_names()
 HOSTED_FAILURE_PARAMS = {
-    "fsib": {"leak": {"tank": Param("the leaking tank (the type's fuel_system.tanks)"),
+    "fsib": {"leak": {"tank": Param("the leaking tank (the type's fuel_system.tanks)", choices=_FUEL_NAMES["tank"]),
                       "rate": Param("leak rate", low=0.1, high=6000.0, unit="kg/min")},
-             "pump": {"pump": Param("the failed pump (fuel_system.pumps)")},
-             "valve": {"valve": Param("the stuck valve (fuel_system.valves)"),
+             "pump": {"pump": Param("the failed pump (fuel_system.pumps)", choices=_FUEL_NAMES["pump"])},
+             "valve": {"valve": Param("the stuck valve (fuel_system.valves)", choices=_FUEL_NAMES["valve"]),
                        "position": Param("where it sticks (default: where it is)", choices=("open", "closed"))},
-             "probe": {"tank": Param("the tank whose probe reads wrong"),
+             "probe": {"tank": Param("the tank whose probe reads wrong", choices=_FUEL_NAMES["tank"]),
                        "error": Param("reading error, fraction of the reading", low=-1.0, high=1.0)}},
 }
 for _kind in ("eec", "ra", "ils", "dme", "vor", "bcu"):
