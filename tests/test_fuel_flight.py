@@ -136,9 +136,8 @@ def test_the_demo_burns_in_order_and_raises_no_fuel_alert(demo):
 
 def test_fuel_exhaustion_flames_the_engines_out_and_eicas_says_so():
     """Issue 9: `fly --fuel 2500 --allow-fuel-shortage` on the demo (trip 5.4 t)."""
-    from avionics_cli.scenarios import run_scenario
-
     from avionics_bus.config import workspace_dir
+    from avionics_cli.scenarios import run_scenario
 
     r = run_scenario(str(workspace_dir() / "scenarios" / "fuel_exhaustion.yaml"))
     assert r.passed, r.checks

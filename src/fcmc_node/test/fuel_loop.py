@@ -11,7 +11,6 @@ the descent's fuel, approach with landing flaps, landing.
 """
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 
 from fcmc_node.fuel_management import FcmcInputs, FlightState, FuelManagement, load_layout, load_schedule
