@@ -104,7 +104,9 @@ def prepare(opts: FlyOptions):
     faults = []
     # "fuel:KIND@..." names the fuel system (the box the plant hosts, fsib_1); --jettison is the
     # crew's selector on both FCMCs (the master obeys it)
-    opts.faults = [("fsib_1:" + f[5:]) if f.strip().startswith("fuel:") else f for f in opts.faults]
+    from .scenarios import fuel_alias
+
+    opts.faults = [fuel_alias(f) for f in opts.faults]
     if opts.jettison:
         ftr, _, when = opts.jettison.partition("@")
         opts.faults += [f"{u}:jettison@{when or '0s'}:ftr_kg={ftr}" for u in ("fcmc_1", "fcmc_2")]

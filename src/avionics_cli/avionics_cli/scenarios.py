@@ -105,6 +105,11 @@ def _time(text, where: str) -> float:
         raise ScenarioError(f"{where}: {exc}") from None
 
 
+def fuel_alias(spec: str) -> str:
+    """``fuel:KIND@...`` names the fuel system (the box the plant hosts, ``fsib_1``)."""
+    return "fsib_1:" + spec.strip()[5:] if spec.strip().startswith("fuel:") else spec
+
+
 def load(path: str | Path) -> Scenario:
     """Reads and checks a scenario: unknown keys, units, fault kinds, expectations and
     times are refused with the file, the line and the reason."""
@@ -142,7 +147,7 @@ def load(path: str | Path) -> Scenario:
     if "duration" in flight:
         _time(flight["duration"], at(flight, "duration"))
     wiring = load_wiring()
-    faults = [str(f) for f in (doc.get("faults") or [])]
+    faults = [fuel_alias(str(f)) for f in (doc.get("faults") or [])]
     parsed = []
     for i, spec in enumerate(faults):
         where = f"{path}:{(doc.key_lines.get('faults', 0) + 1 + i) if isinstance(doc, _Marked) else 1}"
