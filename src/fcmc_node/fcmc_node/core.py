@@ -1,12 +1,12 @@
-"""FCMC core (draft): the fuel control and monitoring computer on the bus. No rclpy.
+"""FCMC core: the fuel control and monitoring computer on the bus. No rclpy.
 
-Reads the wiring's ``fcmc`` ports: ``fuel_probes`` (the plant's probe channel: today's
-``tank_1..8`` masses, or the proposed ``volume_i``/``density_i`` layout), ``engines`` (each
-EEC's ``fuel_flow``), ``entries`` (the FMC's ``zero_fuel_weight``, and ``zero_fuel_cg`` once
-proposed). Proposed ports it uses when the wiring has them (PROPOSED_CHANGES.md):
-``fuel_system`` (the fuel-system interface box: pump pressure, valve position and
-low-level switches), ``air_data``, ``inertial``, ``flaps``, ``gear`` (the flight's state
-for the sequence) and ``cross_channel`` (the other FCMC's status word).
+Reads the wiring's ``fcmc`` ports: ``fuel_probes`` (the plant's probe channel,
+``volume_i``/``density_i``; the older ``tank_i`` masses are still understood), ``engines``
+(each EEC's ``fuel_flow``), ``entries`` (the FMC's ``zero_fuel_weight`` and
+``zero_fuel_cg``), ``fuel_system`` (the fuel-system interface box ``fsib_1``: pump
+pressure, valve position and low-level switches), ``air_data``, ``inertial``, ``flaps``,
+``gear`` (the flight's state for the sequence) and ``cross_channel`` (the other FCMC's
+status word).
 
 Master and standby: both FCMCs compute everything and always transmit; the ``master`` bit
 of ``fcmc_status`` (and of the command words) says which one drives the pumps and valves.
@@ -16,10 +16,9 @@ Receivers of FOB, GW and CG (FMC, EICAS) read [fcmc_1, fcmc_2] in order of prefe
 when the master fails they get the standby's words, which never stopped: no gap.
 
 Labels (SI values; the label table converts): fuel_on_board, zero_fuel_weight, gross_weight,
-center_of_gravity (fraction of MAC), fuel_warnings (270), fcmc_status (300) in today's
-table; proposed: fuel_alerts, fuel_pump_commands, fuel_valve_commands, tank_quantity_1..8,
-fuel_used, fuel_to_remain, jettison_time_to_go, zero_fuel_cg. Discrete fields the label
-table does not (yet) have are left out, so the core runs on today's table.
+center_of_gravity (fraction of MAC), fuel_warnings (270), fcmc_status (300), fuel_alerts,
+fuel_pump_commands, fuel_valve_commands, tank_quantity_1..8, fuel_used, fuel_to_remain,
+jettison_time_to_go, zero_fuel_cg. Discrete fields the label table lacks are left out.
 """
 from __future__ import annotations
 
