@@ -366,8 +366,9 @@ def test_configuration_is_a_small_frozen_value():
 
 def test_masses_tanks_and_limits_are_converted(aircraft):
     b744, a343 = aircraft["b744"], aircraft["a343"]
-    # D6-58326-1: 216,840 L usable at 0.785 kg/L; A340-300 FCOM table: 141,500 L
-    assert b744.masses.max_fuel == pytest.approx(216840 * 0.785, rel=0.001)
+    # the tanks: ATA 28-00 capacity table 215,541 L (0.6 % below D6-58326-1's 216,840 L usable)
+    # at 0.785 kg/L; A340-300 FCOM table: 141,500 L
+    assert b744.masses.max_fuel == pytest.approx(215541 * 0.785, rel=0.001)
     assert a343.masses.max_fuel == pytest.approx(141500 * 0.785, rel=0.001)
     assert {t.name for t in a343.tanks} == {"outer_left", "inner_left", "center", "inner_right",
                                              "outer_right", "trim"}
