@@ -13,6 +13,7 @@
   <exec_depend>avionics_common</exec_depend>
   <exec_depend>avionics_ros</exec_depend>
   <test_depend>flight_model</test_depend>
+  <test_depend>fmc_node</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -27,13 +27,14 @@ def model(seed=3, fuel=150_000.0):
     return fs
 
 
-def add_sources(bed, fs, zfw_cg=None):
+def add_sources(bed, fs, zfw_cg=None, fmcs=("fmc_l", "fmc_r")):
     for i in range(1, 5):
-        bed.with_source(f"eec_{i}", lambda t: {"fuel_flow": 0.8})
+        bed.with_source(f"eec_{i}", lambda t: {"fuel_flow": 0.8, "n1_actual": 0.9})
     entries = {"zero_fuel_weight": ZFW}
     if zfw_cg is not None:
         entries["zero_fuel_cg"] = zfw_cg
-    bed.with_source("fmc_l", lambda t: entries).with_source("fmc_r", lambda t: entries)
+    for u in fmcs:
+        bed.with_source(u, lambda t: entries)
 
 
 def test_fob_gw_cg_from_the_probes():
@@ -78,7 +79,7 @@ def proposed():
     return load_wiring()
 
 
-def closed_loop_bed(wiring, fs):
+def closed_loop_bed(wiring, fs, fmcs=("fmc_l", "fmc_r")):
     """Both FCMCs, the fuel system model stepped from the probe channel's script, obeying
     the command words of the FCMC whose master bit is set (as the plant's interface would)."""
     lay = fs.layout
@@ -108,7 +109,7 @@ def closed_loop_bed(wiring, fs):
         bed.with_unit(u, c)
     bed.with_channel("fuel_probes", probes)
     bed.with_source("fsib_1", lambda t: fs.discretes())
-    add_sources(bed, fs, zfw_cg=0.25)
+    add_sources(bed, fs, zfw_cg=0.25, fmcs=fmcs)
     return bed, cores, clock
 
 
@@ -171,3 +172,22 @@ def test_failure_kinds_and_the_jettison_crew_action():
     a340 = FcmcCore("fcmc_1", FuelManagement(lay, load_schedule("a343", lay)))
     with pytest.raises(ValueError, match="no jettison"):
         a340.apply_failure(Failure("fcmc_1", "jettison", 0.0, {"ftr_kg": 1000}))
+
+
+def test_killing_the_master_the_fmc_reads_the_standby_with_no_stale_frame(proposed):
+    """fcmc_1 killed (its bus silent): every FMC frame still has an FCMC fuel on board."""
+    from avionics_ros.params import FlightParams
+    from fmc_node.core import FmcCore
+
+    fs = model(seed=6)
+    bed, cores, clock = closed_loop_bed(proposed, fs, fmcs=("fmc_r",))
+    fmc = FmcCore("fmc_l", FlightParams(zfw_kg=ZFW, fuel_kg=150_000.0, cruise_altitude_ft=24_000.0))
+    bed.with_unit("fmc_l", fmc)
+    bed.run(20)
+    assert fmc.fuel_source == "fcmc"
+    bed.fail("fcmc_1:silent")
+    for _ in range(100):                      # 6 s, one FMC period at a time
+        bed.run(0.06)
+        assert fmc.fuel_source == "fcmc" and fmc.fuel_on_board_kg == pytest.approx(fs.fuel_kg, rel=0.005)
+    assert cores["fcmc_2"].master
+    assert "FUEL QTY LOST-CALC" not in fmc.messages
