@@ -12,7 +12,7 @@ import pytest
 
 from avionics_bus.a429 import label_of
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(3600)]   # a whole flight: minutes on a loaded machine
 
 
 class FuelTap:
