@@ -259,16 +259,3 @@ class PitotStaticLine:
         tat = static_temperature_k * (1.0 + 0.2 * self.recovery * mach * mach) + self.tat_bias_k \
             + float(self.rng.normal(0, 0.05))
         return max(pt, 1.0), max(ps, 1.0), tat
-
-
-class FuelProbes:
-    """Quantity per tank as the capacitance probes give it: 0.5 % bias, small noise."""
-
-    def __init__(self, seed: int, n_tanks: int, name: str = "fuel_probes"):
-        rng = sensor_rng(seed, name)
-        self.rng = rng
-        self.bias = [float(rng.normal(0.0, 0.0025)) for _ in range(n_tanks)]
-
-    def sample(self, tanks_kg: list[float], width: int) -> tuple[float, ...]:
-        out = [max(0.0, q * (1.0 + b) + float(self.rng.normal(0.0, 2.0))) for q, b in zip(tanks_kg, self.bias)]
-        return tuple(out + [0.0] * (width - len(out)))

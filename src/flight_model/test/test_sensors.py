@@ -10,7 +10,6 @@ from flight_model.sensors import (
     NM,
     RA_MAX_M,
     DmeInterrogator,
-    FuelProbes,
     IlsInstallation,
     IlsReceiver,
     PitotStaticLine,
@@ -146,13 +145,6 @@ def test_pitot_static_errors_are_small_seeded_and_differ_between_lines():
     assert sa == sa2 and sa != sb
     assert abs(sa[1] - ps) < 0.02 * (pt - ps) + 40 and abs(sa[0] - pt) < 40
     assert sa[2] == pytest.approx(t * (1 + 0.2 * 0.98 * 0.84 ** 2), abs=1.0)
-
-
-def test_fuel_probes_pad_to_the_channel_width_and_stay_near_truth():
-    probes = FuelProbes(seed=1, n_tanks=3)
-    out = probes.sample([1000.0, 2000.0, 0.0], width=8)
-    assert len(out) == 8 and out[3:] == (0.0,) * 5
-    assert out[1] == pytest.approx(2000.0, rel=0.02) and out[2] >= 0.0
 
 
 def test_synthetic_terrain_is_flat_at_airports_and_has_relief_elsewhere():
