@@ -460,7 +460,7 @@ def load_layout_file(path, type_total_l: float | None = None) -> FuelLayout:
 
 
 def probe_channel_fields(slots: int = PROBE_SLOTS) -> list[str]:
-    """The proposed ``fuel_probes`` channel: volume (m^3) and density (kg/m^3) per tank slot."""
+    """The ``fuel_probes`` channel: volume (m^3) and density (kg/m^3) per tank slot."""
     return [f"volume_{i + 1}" for i in range(slots)] + [f"density_{i + 1}" for i in range(slots)]
 
 

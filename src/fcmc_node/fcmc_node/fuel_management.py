@@ -296,7 +296,7 @@ class FlightState:
 
 @dataclass
 class FcmcInputs:
-    """One step's inputs. Probes either as volume + density (proposed channel) or as mass."""
+    """One step's inputs. Probes either as volume + density (the channel) or as mass (the older channel)."""
 
     probe_volume_m3: Sequence[float] | None = None
     probe_density: Sequence[float] | None = None     # 0: no densitometer / uncovered

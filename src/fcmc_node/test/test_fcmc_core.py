@@ -85,7 +85,7 @@ def closed_loop_bed(wiring, fs, fmcs=("fmc_l", "fmc_r")):
     lay = fs.layout
     cores = {u: make_core(u, Params) for u in ("fcmc_1", "fcmc_2")}
     for c in cores.values():
-        c.label_fields = None                                     # the proposed table has every field
+        c.label_fields = None                                     # every field
     bed = TestBed(wiring=wiring).keep_history()
     clock = {"t": 0.0, "obeyed": []}
 

@@ -2,8 +2,8 @@
 the feed to each engine, transfers, jettison, leaks, and the sensors the fuel computers read.
 
 Pure Python, SI inside (kg, m, m^3, s), deterministic (seeded sensor errors), no rclpy.
-Built from the type's ``fuel_system:`` data (:func:`build_layout`; the proposed sections
-for the 747-400 and the A340-300 are in ``src/fcmc_node/fcmc_node/fuel_layouts/``).
+Built from the type's ``fuel_system:`` data (``ros2_ws/aircraft/<type>.yaml``, read by
+:func:`avionics_common.fuel_layout.build_layout`, which the FCMCs share).
 
 Model
 -----
@@ -517,7 +517,7 @@ class FuelSystem:
         return [p >= 0.999 for p in self.valve_pos], [p <= 0.001 for p in self.valve_pos]
 
     def discretes(self) -> dict[str, dict[str, int]]:
-        """The fuel-system interface box's words (proposed fsib labels), as field dicts."""
+        """The fuel-system interface box's words (fsib labels), as field dicts."""
         lp = self.pump_low_pressure()
         op, cl = self.valve_switches()
         dry = self.low_level_dry()
