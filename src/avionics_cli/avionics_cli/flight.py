@@ -65,6 +65,7 @@ class FlyOptions:
     altimeter_setting_hpa: float = 0.0  # the crew's baro setting (0: the QNH)
     start_time_utc: str = ""            # the flight's date and time (default: now)
     view: bool = False                  # also serve the teaching view (./avionics view)
+    jettison: str = ""                  # "FTR_KG@TIME": jettison to this fuel to remain (747-400)
 
 
 def check_record_path(path: str, overwrite: bool = False) -> Path:
@@ -98,16 +99,26 @@ def check_record_path(path: str, overwrite: bool = False) -> Path:
     return p.resolve()
 
 
-def check_fault_specs(specs, wiring, engine: str = "ros") -> list:
-    """``--fault`` specs parsed and checked (also a fault typed into ``./avionics view``)."""
+def check_fault_specs(specs, wiring, engine: str = "ros", aircraft: str | None = None) -> list:
+    """``--fault`` specs parsed and checked (also a fault typed into ``./avionics view``);
+    with ``aircraft``, fuel-system faults are checked against that type's tanks, pumps and
+    valves. ``fuel:KIND@...`` names the fuel system (the box the plant hosts, fsib_1)."""
+    from .scenarios import fuel_alias
+
     plant = wiring.plant
     faults = []
     try:
         for spec in specs:
-            faults.append(parse_fault(spec))
+            faults.append(parse_fault(fuel_alias(spec)))
         check_faults(faults, registry.failure_kinds(wiring), registry.failure_params(wiring))
     except FaultSpecError as exc:
         raise FlightError(str(exc)) from None
+    check_fuel = getattr(registry.core_module(plant), "check_fuel_faults", None)
+    if check_fuel is not None and aircraft:
+        try:
+            check_fuel(aircraft, faults)
+        except ValueError as exc:
+            raise FlightError(str(exc)) from None
     for f in faults:
         if f.level == "process" and (f.unit == plant.name or wiring.units[f.unit].equipment.hosted_by):
             raise FlightError(f"fault {f.spec()}: {f.unit} is not a process of its own "
@@ -115,6 +126,26 @@ def check_fault_specs(specs, wiring, engine: str = "ros") -> list:
         if f.level == "process" and engine == "fasttime":
             raise FlightError(f"fault {f.spec()}: process faults need the ROS engine")
     return faults
+
+
+def check_jettison(opts: FlyOptions) -> None:
+    """``--jettison FTR_KG@TIME``: the crew's selector on both FCMCs (the master obeys it),
+    added to the flight's faults as the FCMCs' jettison events."""
+    if not opts.jettison:
+        return
+    ftr_text, _, when = opts.jettison.partition("@")
+    try:
+        ftr = float(ftr_text)
+    except ValueError:
+        raise FlightError(f"--jettison {opts.jettison}: the fuel to remain {ftr_text!r} is not a number") from None
+    from avionics_common.aircraft import load_aircraft
+
+    lay = load_aircraft(opts.aircraft).fuel_layout
+    if lay is None or not any(v.kind == "nozzle" for v in lay.valves):
+        raise FlightError(f"--jettison: the {opts.aircraft} has no fuel jettison system")
+    if ftr < 0:
+        raise FlightError(f"--jettison {opts.jettison}: the fuel to remain must not be negative")
+    opts.faults = list(opts.faults) + [f"{u}:jettison@{when or '0s'}:ftr_kg={ftr_text}" for u in ("fcmc_1", "fcmc_2")]
 
 
 def prepare(opts: FlyOptions):
@@ -126,7 +157,8 @@ def prepare(opts: FlyOptions):
     plant = wiring.plant
     if not registry.is_built(plant):
         raise FlightError(f"the plant ({plant.equipment.package}) is not built; run `make setup`")
-    faults = check_fault_specs(opts.faults, wiring, opts.engine)
+    check_jettison(opts)
+    faults = check_fault_specs(opts.faults, wiring, opts.engine, opts.aircraft)
     plant_core = registry.core_module(plant)
     check = getattr(plant_core, "check_flight", None)
     if check is not None:
@@ -600,6 +632,8 @@ def print_summary(summary: dict, out=sys.stdout) -> None:
         how = "ended at the stop" if summary["completed"] else (
             f"stopped by --duration at {clock_text(summary['stopped_at_s'])}" if summary.get("stopped_by")
             else "did not end" + (" (interrupted)" if summary.get("interrupted") else ""))
+        if summary.get("ended") and summary["ended"] not in ("landed and stopped", "not finished"):
+            how = f"{summary['ended']}; {how}" if summary.get("stopped_by") else summary["ended"]
         line("outcome", how)
     if "total_time_s" in summary:
         line("time", clock_text(summary["total_time_s"]))
@@ -607,6 +641,12 @@ def print_summary(summary: dict, out=sys.stdout) -> None:
         line("distance", f"{summary['distance_nm']:.1f} nm")
     if "trip_fuel_kg" in summary:
         line("fuel used", f"{summary['trip_fuel_kg']:,.0f} kg")
+    fuel = summary.get("fuel") or {}
+    for f in fuel.get("flameouts") or []:
+        line("flameout", f"engine {f['engine']} at {f['at']} ({f['tank']} feed dry)")
+    for key, what in (("leaked_kg", "fuel leaked"), ("jettisoned_kg", "fuel jettisoned")):
+        if fuel.get(key):
+            line(what, f"{fuel[key]:,.0f} kg")
     for interval in summary.get("flown_by") or []:
         line("flown by", f"{interval['by']} {clock_text(interval['from_s'])}-{clock_text(interval['to_s'])}")
     td = summary.get("touchdown")
