@@ -166,4 +166,18 @@ def test_graph_pictures_by_extension_and_unbuilt_units_marked(tmp_path):
     r = run("graph", "-o", str(tmp_path / "graph.xyz"))
     assert r.returncode == 2 and "unknown output type .xyz" in r.stderr
     mmd = run("graph", "--format", "mermaid").stdout
-    assert "classDef notbuilt" in mmd
+    assert "classDef notbuilt" not in mmd            # every unit of today's wiring is built
+    # a workspace whose transponders name a package nobody built: marked as such
+    import os
+    import shutil
+
+    ws = tmp_path / "ws"
+    shutil.copytree(ROOT / "ros2_ws" / "config", ws / "config")
+    shutil.copytree(ROOT / "ros2_ws" / "aircraft", ws / "aircraft")
+    wiring = ws / "config" / "wiring.yaml"
+    wiring.write_text(wiring.read_text().replace("package: xpdr_node", "package: no_such_node"))
+    r = subprocess.run([AVIONICS, "graph", "--format", "mermaid"], capture_output=True, text=True, timeout=120,
+                       cwd=ROOT, env=dict(os.environ, AVIONICS_WORKSPACE=str(ws)))
+    assert r.returncode == 0, r.stderr
+    mmd = r.stdout
+    assert "classDef notbuilt" in mmd and "class xpdr_1" in mmd.replace(",", " ")

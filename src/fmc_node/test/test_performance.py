@@ -471,7 +471,7 @@ def test_short_route_lowers_the_cruise_level(b744):
 
 def test_step_climbs_towards_the_optimum(b744):
     r = parse_route("WSSS DCT EGLL")
-    kw = dict(cruise_altitude_m=29000 * FT, takeoff_mass_kg=390000.0, fuel_kg=170000.0, with_reserves=False)
+    kw = dict(cruise_altitude_m=29000 * FT, takeoff_mass_kg=390000.0, fuel_kg=169000.0, with_reserves=False)
     flat = predict(r, b744, **kw)
     steps = predict(r, b744, options=ProfileOptions(step_climb_m=2000 * FT), **kw)
     assert steps.top_of_descent.pressure_altitude_m >= 35000 * FT
