@@ -121,12 +121,17 @@ def test_the_demo_burns_in_order_and_raises_no_fuel_alert(demo):
     lay = plant.fuel.layout
     first, last = tap.rows[0]["true_tanks"], tap.rows[-1]["true_tanks"]
     used = {t.name: first[i] - last[i] for i, t in enumerate(lay.tanks)}
-    # the plan's fuel fits the wing tanks: the centre and stabiliser stay empty, the mains
-    # feed their own engines (tank-to-engine), the reserves stay full (they transfer only
-    # when the inboard mains are low)
-    assert first[lay.tank_index["center"]] == 0 and first[lay.tank_index["stabilizer"]] == 0
-    assert used["reserve_2"] == pytest.approx(0.0, abs=1.0) and used["reserve_3"] == pytest.approx(0.0, abs=1.0)
-    assert all(used[f"main_{n}"] > 500 for n in (1, 2, 3, 4))
+    # the plan's fuel fits the main tanks (centre, reserves, stabiliser empty): with the
+    # centre empty the override/jettison pumps of mains 2 and 3 feed every engine through
+    # the crossfeeds until they uncover (about 3,200 kg left); then tank-to-engine, and
+    # mains 1 and 4 begin to burn
+    assert all(first[lay.tank_index[n]] == 0 for n in ("center", "stabilizer", "reserve_2", "reserve_3"))
+    assert used["main_2"] > 2000 and used["main_3"] > 2000
+    assert used["main_1"] < 0.25 * used["main_2"] and used["main_4"] < 0.25 * used["main_3"]
+    assert abs(used["main_1"] - used["main_4"]) < 100 and abs(used["main_2"] - used["main_3"]) < 100
+    i1, i2 = lay.tank_index["main_1"], lay.tank_index["main_2"]
+    t2e = next(r for r in tap.rows if r["true_tanks"][i1] < first[i1] - 20.0)
+    assert t2e["true_tanks"][i2] < 3400.0
     assert plant.summary()["completed"] is True
     assert plant.summary()["ended"] == "landed and stopped"
     assert not plant.flamed_out
