@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
     (["--fault", "fuel:leak@900s:tank=main_2,rate=0"], "rate=0 is outside 0.1..6000 kg/min"),
     (["--fault", "fuel:valve@30m:valve=xfeed_2,position=ajar"], "position='ajar' must be one of open, closed"),
     (["--aircraft", "a343", "--jettison", "60000@40m"], "--jettison: the a343 has no fuel jettison system"),
-    (["--jettison", "lots@40m"], "could not convert"),
+    (["--jettison", "lots@40m"], "the fuel to remain 'lots' is not a number"),
 ])
 def test_bad_fuel_faults_and_jettison_are_refused_before_the_flight(args, message):
     r = subprocess.run([str(ROOT / "avionics"), "fly", "--engine", "fasttime", "--quiet", "--duration", "5s", *args],

@@ -56,8 +56,9 @@ def test_redundant_units_sit_together_and_the_fcc_cross_channel_links_are_arcs(l
     assert len({b.system for b in irs}) == 1 and len({b.x for b in irs}) == 1
     assert irs[1].y - irs[0].y == irs[2].y - irs[1].y == irs[0].h + 5.0        # one under the other
     xchan = [(bus.bus, br.reader) for bus in lay.buses for br in bus.branches if br.cross_channel]
-    assert sorted(xchan) == sorted((a, b) for a in ("fcc_l", "fcc_c", "fcc_r") for b in ("fcc_l", "fcc_c", "fcc_r")
-                                   if a != b)
+    fccs, fcmcs = ("fcc_l", "fcc_c", "fcc_r"), ("fcmc_1", "fcmc_2")    # the FCMCs: master and standby
+    assert sorted(xchan) == sorted([(a, b) for a in fccs for b in fccs if a != b]
+                                   + [(a, b) for a in fcmcs for b in fcmcs if a != b])
 
 
 def test_groups_flow_from_sensors_to_alerting_left_to_right(lay):

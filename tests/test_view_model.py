@@ -23,11 +23,11 @@ FRAME_NS = 20_000_000
 @pytest.fixture(scope="module")
 def flown():
     """14 s of the demo flight in fast time with the monitor as a tap: adc_2's words go
-    failure warning at 5 s, irs_c falls silent at 6 s. Also every frame, for re-feeding."""
+    failure warning at 5 s, irs_c falls silent at 6 s, xpdr_2 never speaks. Also every frame, for re-feeding."""
     from avionics_cli.fasttime import build_engine
     from avionics_cli.flight import FlyOptions, prepare
 
-    opts = FlyOptions(faults=["adc_2:bad_ssm@5s", "irs_c:silent@6s"], duration_s=14)
+    opts = FlyOptions(faults=["adc_2:bad_ssm@5s", "irs_c:silent@6s", "xpdr_2:silent@0s"], duration_s=14)
     wiring, faults, _ = prepare(opts)
     mon = BusMonitor(wiring)
     frames = []
@@ -45,8 +45,8 @@ def test_health_of_good_failed_silent_and_unbuilt_buses(flown):
     assert h["irs_l"]["state"] == "ok" and h["adc_1"]["state"] == "ok" and h["fcc_l"]["state"] == "ok"
     assert h["adc_2"]["state"] == "failed" and h["adc_2"]["worst_ssm"] == "FAILURE_WARNING"
     assert h["irs_c"]["state"] == "silent"
-    unbuilt = [u.name for u in wiring.processes() if u.name.startswith("fcmc")]
-    assert all(h[n]["state"] == "none" for n in unbuilt)   # the FCMCs' buses are silent today
+    assert h["xpdr_2"]["state"] == "none"                   # never heard
+    assert h["fcmc_1"]["state"] == "ok" and h["fcmc_2"]["state"] == "ok"
     json.dumps(mon.snapshot())
 
 

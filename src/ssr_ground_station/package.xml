@@ -13,6 +13,7 @@
   <exec_depend>avionics_ros</exec_depend>
   <exec_depend>navdata</exec_depend>
   <exec_depend>xpdr_node</exec_depend>
+  <test_depend>avionics_common</test_depend>
   <test_depend>fdr_node</test_depend>
   <test_depend>python3-pytest</test_depend>
 

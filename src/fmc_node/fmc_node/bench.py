@@ -53,8 +53,8 @@ def bench_prediction(quick: bool = False, repeats: int = 5) -> list[dict]:
 
     perf = load_aircraft("b744")
     rows = []
-    cases = (("5880nm WSSS-EGLL FL290", "WSSS DCT EGLL", 290, 390000.0, 170000.0, None),
-             ("5880nm WSSS-EGLL FL290 + step climbs", "WSSS DCT EGLL", 290, 390000.0, 170000.0, 2000.0 * FT),
+    cases = (("5880nm WSSS-EGLL FL290", "WSSS DCT EGLL", 290, 390000.0, 169000.0, None),
+             ("5880nm WSSS-EGLL FL290 + step climbs", "WSSS DCT EGLL", 290, 390000.0, 169000.0, 2000.0 * FT),
              ("1380nm WSSS-VHHH FL350", "WSSS DCT VHHH", 350, 300000.0, None, None))
     if quick:
         repeats = 1

@@ -133,7 +133,7 @@ def test_init_checks_against_the_aircraft_limits(b744):
         check_perf(b744, replace(PERF, cruise_altitude_m=47000 * FT))
     assert e.value.scratchpad == "MAX ALT FL451"
     with pytest.raises(GrossWeightAboveMtow):
-        check_perf(b744, replace(PERF, fuel_kg=170000.0, zfw_kg=240000.0))
+        check_perf(b744, replace(PERF, fuel_kg=169000.0, zfw_kg=240000.0))
     with pytest.raises(FuelAboveCapacity):
         check_perf(b744, replace(PERF, fuel_kg=175000.0, zfw_kg=200000.0))
     with pytest.raises(InvalidEntry):

@@ -106,7 +106,7 @@ def test_selected_mach_and_step_climb(capsys):
     rc, out, err = call(["--route", "WSSS DCT VHHH", "--fl", "330", "--tow", "300000", "--mach", "0.84", "--json"],
                         capsys)
     assert rc == 0 and json.loads(out)["speeds"]["cruise_mach"] == 0.84, err
-    rc, out, err = call(["--route", "WSSS DCT EGLL", "--fl", "290", "--tow", "390000", "--fuel", "170000", "--allow-fuel-shortage",
+    rc, out, err = call(["--route", "WSSS DCT EGLL", "--fl", "290", "--tow", "390000", "--fuel", "169000", "--allow-fuel-shortage",
                          "--step-climb", "2000", "--json"], capsys)
     assert rc == 0, err
     doc = json.loads(out)
@@ -127,7 +127,7 @@ def test_selected_mach_and_step_climb(capsys):
     (["--route", "WSSS DCT VHHH", "--fl", "350", "--tow", "400000"],
      ["take-off mass 400000 kg is above the MTOW 396893 kg"]),
     (["--route", "WSSS DCT VHHH", "--fl", "350", "--zfw", "200000", "--fuel", "180000"],
-     ["fuel 180000 kg is above the usable capacity 170219 kg"]),
+     ["fuel 180000 kg is above the usable capacity 169200 kg"]),
     (["--route", "WSSS DCT VHHH", "--fl", "350"], ["give --tow"]),
     (["--route", "WSSS DCT VHHH", "--fl", "350", "--tow", "300000", "--aircraft", "b777"],
      ["unknown aircraft type 'b777'"]),
