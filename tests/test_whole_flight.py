@@ -10,6 +10,9 @@ ROS graph, see test_flight_graph.py), B744 WSSS 02C -> WMKK 32L, seed 1.
   of the flight plan by hand and lands on the destination runway; the distance flown stays
   near the route's (it doubled when the crew turned back towards the departure).
 * A flight cut short by ``--duration`` is not completed.
+* The FMC's predicted trip fuel against the fuel burned: the demo; the demo with engines that
+  burn 3 % more than the book (the plant's ``--fuel-flow-factor``), predicted without and
+  with the PERF FACTOR entered.
 """
 import json
 import subprocess
@@ -19,6 +22,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = [pytest.mark.system, pytest.mark.slow]
+PERF_FACTOR = 1.03          # the plant's engines burn 3 % more than the book (--fuel-flow-factor)
 DEMO_PHASES = ["preflight", "takeoff", "climb", "cruise", "descent", "approach", "flare", "rollout", "stopped"]
 
 
@@ -40,6 +44,13 @@ def fly(tmp_path_factory, name, *args):
 def demo(tmp_path_factory):
     r, s = fly(tmp_path_factory, "demo")
     assert r.returncode == 0, r.stdout + r.stderr
+    return s
+
+
+@pytest.fixture(scope="module")
+def perf_factor(tmp_path_factory):
+    r, s = fly(tmp_path_factory, "perf-factor", "--fuel-flow-factor", str(PERF_FACTOR))
+    assert r.returncode == 0 and s["completed"], r.stdout + r.stderr
     return s
 
 
@@ -75,28 +86,41 @@ def test_no_alert_in_the_nominal_flight_and_the_crews_disconnect_is_normal(demo)
     assert normal[0]["time_s"] >= rollout_start, "the autopilot stayed engaged until the roll-out"
 
 
-@pytest.mark.xfail(strict=True, reason="known gap (issue 10): since the crew flies the cockpit, the flown "
-                   "descent burns about 170 kg less than the FMC's idle-descent prediction (+2.2 %)")
-def test_the_fmc_predicted_the_fuel_the_flight_burned(demo):
-    """The FMC's trajectory prediction (its performance page, for the loading the flight
-    had) against what the plant burned from brake release to touchdown.
-
-    Within 2 % on this 160 nm flight: descent and approach are a fifth of its fuel, and the
-    prediction's idle descent is about 150 kg above what the flown descent burns. On the
-    issue's 1,380 nm WSSS/02C-VHHH/07R flight (CI 80, FL350, ZFW 230 t, fuel 70 t; 26 min
-    in fast time, too long for the suite) the two agree to 0.1 %."""
+def fmc_prediction(summary, fuel_flow_factor=1.0):
+    """The FMC's trajectory prediction (its performance page) for the loading the flight had,
+    with the PERF FACTOR for fuel flow the crew entered."""
     from avionics_common.aircraft import FT, load_aircraft
     from fmc_node.performance import predict
     from navdata import parse_route
 
-    load = demo["loading"]
-    pred = predict(parse_route(demo["route"]), load_aircraft(demo["aircraft"]),
-                   cruise_altitude_m=load["cruise_altitude_ft"] * FT, cost_index_kg_min=load["cost_index"],
-                   zero_fuel_mass_kg=load["zfw_kg"], fuel_kg=load["fuel_kg"])
-    burned = demo["touchdown"]["fuel_used_kg"]
-    print(f"\npredicted trip fuel {pred.trip_fuel_kg:.0f} kg, burned to touchdown {burned:.0f} kg "
-          f"({(pred.trip_fuel_kg - burned) / burned:+.2%})")
-    assert pred.trip_fuel_kg == pytest.approx(burned, rel=0.02)
+    load = summary["loading"]
+    perf = load_aircraft(summary["aircraft"]).with_perf_factors(1.0, fuel_flow_factor)
+    return predict(parse_route(summary["route"]), perf, cruise_altitude_m=load["cruise_altitude_ft"] * FT,
+                   cost_index_kg_min=load["cost_index"], zero_fuel_mass_kg=load["zfw_kg"], fuel_kg=load["fuel_kg"])
+
+
+def prediction_error(summary, fuel_flow_factor=1.0):
+    pred = fmc_prediction(summary, fuel_flow_factor)
+    burned = summary["touchdown"]["fuel_used_kg"]
+    error = (pred.trip_fuel_kg - burned) / burned
+    print(f"\npredicted trip fuel {pred.trip_fuel_kg:.0f} kg (PERF FACTOR {fuel_flow_factor}), burned to "
+          f"touchdown {burned:.0f} kg ({error:+.2%})")
+    return error
+
+
+def test_the_fmc_predicted_the_fuel_the_flight_burned(demo):
+    """The FMC's prediction against what the plant burned from the gate to touchdown: within
+    1 % on this 160 nm flight. The FMC models the approach as the crew flies it (clean to the
+    minimum manoeuvre speed, the gear where the glideslope comes alive, the landing flap on
+    the glide path); with the flaps out from 11 nm it predicted 2.2 % too much."""
+    assert abs(prediction_error(demo)) < 0.01
+
+
+def test_a_perf_factor_the_fmc_is_not_told_shows_in_the_fuel_and_entered_it_is_predicted(perf_factor):
+    """Engines burning 3 % more than the book: the FMC without the PERF FACTOR predicts about
+    3 % less than the flight burns; with the factor entered, within 1 %."""
+    assert -0.04 < prediction_error(perf_factor) < -0.02
+    assert abs(prediction_error(perf_factor, PERF_FACTOR)) < 0.01
 
 
 def test_after_a_second_fcc_failure_the_crew_flies_the_plan_to_the_destination(demo, second_failure):

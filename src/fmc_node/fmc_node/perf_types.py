@@ -84,7 +84,8 @@ class ProfileOptions:
     vref_factor: float = 1.23                # VREF / VS1G(landing flap)
     vapp_increment_m_s: float = 5.0 * KT     # VAPP = VREF + 5 kt
     flap_retraction_factor: float = 1.30     # retract to d-1 once CAS >= 1.3 VS1G(d-1)
-    flap_extension_margin_m_s: float = 10.0 * KT  # extend d once CAS <= VFE(d) - 10 kt
+    flap_extension_margin_m_s: float = 10.0 * KT  # extend d once CAS <= VFE(d) - 10 kt ...
+    flap_extension_speed_margin_m_s: float = 5.0 * KT  # ... and the speed < 1.3 VS1G(d - 1) + 5 kt (the crew's)
     rolling_friction: float = 0.015
     thrust_reduction_height_m: float = 1500.0 * FT
     acceleration_height_m: float = 3000.0 * FT
@@ -93,7 +94,7 @@ class ProfileOptions:
     threshold_crossing_height_m: float = 50.0 * FT
     stabilised_distance_m: float = 5.0 * NM  # VAPP from here to the threshold
     approach_decel_m_s_per_m: float = 12.0 * KT / NM
-    gear_down_distance_m: float = 11.0 * NM
+    gear_down_distance_m: float | None = None  # None: 0.5 nm before the glide-path intercept (G/S alive)
     speed_change_accel_m_s2: float = 0.6
     altitude_step_m: float = 1000.0 * FT
     cruise_step_m: float = 50.0 * NM

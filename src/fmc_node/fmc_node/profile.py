@@ -37,6 +37,7 @@ class _Profile(ClimbCruiseMixin, DescentMixin):
         self.clb_wpts = [w for w in wpts if w.kind == "waypoint" and w.s <= half]
         self.des_wpts = [w for w in wpts if w.kind == "waypoint" and w.s > half]
         self.vfe = [math.inf] + [d.vfe_cas for d in perf.detents[1:]]
+        self.approach_flaps = tuple(perf.detent(x).index for x in perf.procedures.approach_flaps)
         self.drag_required = False
 
     def _add(self, rec, st, phase, backward=False):

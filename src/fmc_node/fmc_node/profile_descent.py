@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from avionics_bus.units import G0
+from avionics_bus.units import G0, NM
 from avionics_common.atmosphere import pressure_altitude_from_static
 
 from .perf_model import _crossover_pressure
@@ -38,26 +38,24 @@ class DescentMixin:
         st.v = md.tas(vapp, md.air(st.h))
         rec.add(st, st.v, "APP")
         # ---- the approach: distance steps backward, restricted segments (eq. 3.54-3.55)
+        steps = []
         x = 0.0
-        marked_fap = False
         while x < x_end - 0.5:
             x1 = min(x + o.approach_step_m, x_end)
             if x < x_gpi < x1:
                 x1 = x_gpi
+            steps.append((x, x1))
+            x = x1
+        configs = self._approach_configurations(steps, cas_of, x_gpi, m_land)
+        marked_fap = False
+        for (x, x1), cfg in zip(steps, configs):
             xm = 0.5 * (x + x1)
             h0, h1 = h_of(x), h_of(x1)
             hm = 0.5 * (h0 + h1)
             air = md.air(hm)
-            cas_m = cas_of(xm)
             v0, v1 = md.tas(cas_of(x), md.air(h0)), md.tas(cas_of(x1), md.air(h1))
             vm = 0.5 * (v0 + v1)
             mach = vm / air.a
-            detent = 0
-            for d in range(self.land_flap, 0, -1):
-                if cas_m <= self.vfe[d] - o.flap_extension_margin_m_s:
-                    detent = d
-                    break
-            cfg = md.config(detent, xm <= o.gear_down_distance_m)
             gs = md.ground_speed(vm, self.total - xm, air)
             dt = (x1 - x) / gs
             vs = -(h1 - h0) / dt                   # forward: descending from h1 to h0
@@ -78,6 +76,31 @@ class DescentMixin:
         # ---- descent: backward altitude steps (idle, eq. 3.50), geometric where required
         self._backward(st, h_top, rec, geometric)
         return st
+
+    def _approach_configurations(self, steps, cas_of, x_gpi, mass):
+        """Flaps and gear of each approach step (``steps`` from the threshold out), as the crew
+        sets them, forward in time from the deceleration point (crew.py): clean until the
+        target speed falls below the minimum manoeuvre speed of the flaps out + 5 kt, then the
+        next of the type's approach flaps once the CAS is 10 kt under its VFE, one detent a
+        step; the landing flap on the glide path; the gear from ``gear_down_distance_m`` (by
+        default where the glideslope comes alive, 0.5 nm before the glide-path intercept)."""
+        md, o = self.md, self.o
+        flaps = [i for i in self.approach_flaps if i < self.land_flap] + [self.land_flap]
+        x_gear = o.gear_down_distance_m if o.gear_down_distance_m is not None else x_gpi + 0.5 * NM
+        detent, out = 0, []
+        for x, x1 in reversed(steps):
+            xm = 0.5 * (x + x1)
+            cas = cas_of(xm)
+            nxt = next((f for f in flaps if f > detent), None)
+            if nxt is not None:
+                landing = nxt == self.land_flap
+                want = (landing and xm <= x_gpi) or (not landing and cas < o.flap_retraction_factor
+                                                      * md.vs1g(mass, detent) + o.flap_extension_speed_margin_m_s)
+                if want and cas <= self.vfe[nxt] - o.flap_extension_margin_m_s:
+                    detent = nxt
+            out.append(md.config(detent, xm <= x_gear))
+        out.reverse()
+        return out
 
     def _backward(self, st, h_top, rec, geometric):
         """Backward from the state up to h_top: idle steps, geometric segments, caps, speed changes."""

@@ -127,6 +127,76 @@ def test_final_approach_is_a_3_degree_path_to_the_threshold(base):
 
 
 # ---------------------------------------------------------------------------- oracle: OpenAP
+def _approach(b744, mass=230000.0, **opts):
+    """The approach configurations of the profile, 0.5-nm steps out to 16 nm, on the
+    prediction's speed schedule (VAPP from 5 nm, 12 kt/nm more further out, 250 kt cap)."""
+    from fmc_node.perf_model import _Model
+    from fmc_node.perf_types import SpeedSchedule
+    from fmc_node.profile import _Profile
+
+    o = ProfileOptions(**opts)
+    prof = _Profile(_Model(b744), o, SpeedSchedule(154.0, 0.65, 0.65, 131.0, 0.65), 300e3, 0.0, 0.0, [], [])
+    vapp = o.vref_factor * prof.md.vs1g(mass, prof.land_flap) + o.vapp_increment_m_s
+
+    def cas_of(x):
+        return min(max(vapp, vapp + (x - o.stabilised_distance_m) * o.approach_decel_m_s_per_m), 250 * KT)
+
+    x_gpi = (o.approach_height_m - o.threshold_crossing_height_m) / math.tan(math.radians(o.glide_path_deg))
+    steps = [(i * 0.5 * NM, (i + 1) * 0.5 * NM) for i in range(32)]
+    configs = prof._approach_configurations(steps, cas_of, x_gpi, mass)
+    rows = [(0.5 * (a + b), cas_of(0.5 * (a + b)), b744.detent(c.flaps).index, c.gear_down)
+            for (a, b), c in zip(steps, configs)]
+    return prof, x_gpi, rows
+
+
+def test_the_approach_is_configured_as_the_crew_does_it(b744):
+    """Clean until the speed is under the clean minimum manoeuvre speed (1.3 VS1G) + 5 kt,
+    then the approach flaps one at a time, each once the CAS is 10 kt under its VFE; the
+    landing flap only on the glide path; the gear from 0.5 nm before the glide-path intercept."""
+    prof, x_gpi, rows = _approach(b744)
+    mass = 230000.0
+    v_clean = 1.3 * prof.md.vs1g(mass, 0) + 5 * KT
+    for xm, cas, detent, gear in rows:
+        if cas >= v_clean:
+            assert detent == 0, f"flaps out at {cas / KT:.0f} kt, above {v_clean / KT:.0f} kt"
+        if detent:
+            assert cas <= prof.vfe[detent] - 10 * KT
+        assert (detent == prof.land_flap) <= (xm <= x_gpi), "landing flap before the glide path"
+        assert gear == (xm <= x_gpi + 0.5 * NM)
+    in_flight_order = [d for _, _, d, _ in rows][::-1]
+    assert in_flight_order[0] == 0 and in_flight_order[-1] == prof.land_flap
+    sequence = [0] + [f for f in prof.approach_flaps if f < prof.land_flap] + [prof.land_flap]
+    for a, b in zip(in_flight_order, in_flight_order[1:]):
+        assert b == a or b == sequence[sequence.index(a) + 1], "one detent at a time, in the type's order"
+
+
+def test_the_gear_distance_can_be_set(b744):
+    _, _, rows = _approach(b744, gear_down_distance_m=11 * NM)
+    assert [gear for xm, _, _, gear in rows] == [xm <= 11 * NM for xm, _, _, _ in rows]
+
+
+def test_the_level_deceleration_is_flown_clean_at_idle(base, b744):
+    """From the deceleration point to the glide-path intercept the prediction decelerates
+    level, clean, at idle (the last step with the first flaps out needs some thrust): the
+    segment burns under 1.2 times the idle fuel flow's fuel (with the flaps out on their VFE
+    it burned 2.2 times)."""
+    pts = {p.ident: p for p in base.points}
+    decel, fap = pts["(DECEL)"], pts["(FAP)"]
+    seg = [s for s in base.trajectory if decel.distance_m - 1 <= s.distance_m <= fap.distance_m + 1]
+    assert len(seg) > 5
+    idle_fuel = 0.0
+    for a, b in zip(seg, seg[1:]):
+        hp = 0.5 * (a.pressure_altitude_m + b.pressure_altitude_m)
+        air = StandardAtmosphere().at_pressure_altitude(hp)
+        mach = 0.5 * (a.mach + b.mach)
+        ff = 4 * b744.fuel_flow(b744.idle_thrust(air.pressure_pa, air.temperature_k, mach), air.pressure_pa,
+                                air.temperature_k, mach)
+        idle_fuel += ff * (b.time_s - a.time_s)
+    burned = seg[-1].fuel_used_kg - seg[0].fuel_used_kg
+    print(f"level deceleration: {burned:.1f} kg, at idle {idle_fuel:.1f} kg")
+    assert idle_fuel * 0.999 <= burned < 1.2 * idle_fuel
+
+
 def test_trip_fuel_within_10_percent_of_openap(base):
     """OpenAP's WRAP flight generator for the same distance, cruise level and speeds (the
     prediction's ECON climb CAS, Mach and descent CAS), its fuel-flow model integrated along it
