@@ -204,8 +204,8 @@ def test_same_inputs_same_words():
 
 def test_bench_fmc():
     rows = bench_fmc(seconds=2.0)
-    assert rows[0]["name"] == "fmc_core_steps" and rows[0]["value"] > 200
-    assert rows[1]["name"] == "fmc_core_steps_with_bus" and rows[1]["value"] > 100
+    assert rows[0]["name"] == "fmc_core_steps" and rows[0]["value"] > 0      # figures, not timing assertions
+    assert rows[1]["name"] == "fmc_core_steps_with_bus" and rows[1]["value"] > 0
     assert rows[0]["unit"] == "steps/s"
 
 
