@@ -52,6 +52,11 @@ stale or invalid and isolate the channel as lost.
 
 ``make_core(unit_name, params)`` builds a channel of a flight; ``bench.bench_fcc()`` gives the
 core's steps per second.
+
+Modules: this one holds the channel's state, the step, its outputs and status; the step's
+parts are mixins of ``FccCore``: ``sensing`` (1), ``mode_logic`` (2), ``commands`` (3),
+``lanes`` and ``monitor_lane`` (4); ``constants`` their figures; ``laws``, ``modes`` and
+``monitor`` the control laws, the mode numbers and the cross-channel monitor.
 """
 from __future__ import annotations
 

@@ -104,6 +104,12 @@ reports ``nav_mode`` in its 270 word (or the ALIGN limit of 17 min has passed), 
 the scripted pilot starts the take-off; ``params.irs_start = "align"``. Until the
 plant does that, ``DEMO_START`` ("aligned") keeps the demo's IRSs navigating from the
 first frame (an ALIGN start on a rolling aircraft restarts for ever on motion).
+
+Modules: this one holds the unit's state, the 20 ms step and status; ``modes`` (the mode
+selector, mode changes, alignment), ``outputs`` (the labels of each mode, the 270 word) and
+``failures`` are mixins of ``IrsCore``; ``attitude_reference`` is the ATT mode, ``magvar``
+the magnetic variation, ``flight_start`` the stored position and gate-aligned start,
+``constants`` the unit's figures and label groups, ``strapdown`` the navigator.
 """
 from __future__ import annotations
 
