@@ -1,4 +1,4 @@
-name: "CFIT: a descent into rising terrain (GPWS mode 2 and look-ahead)"
+name: "CFIT: a descent into rising terrain (GPWS look-ahead)"
 description: >
   B744 EGVA 09 to EGLL 09L at FL060. A 1,350 m peak (radius 5 km, on 190 m of ground)
   stands under the descent 7.8 minutes after take-off, where the aircraft passes at about
