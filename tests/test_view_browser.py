@@ -121,6 +121,11 @@ def session(tmp_path_factory):
             spec = obs["requested"].split()[1]
             obs["adc_2_active"] = _wait(lambda: spec in page.inner_text("#unit-health")
                                         and page.inner_text("#unit-health"), 10, "the fault event on the page")
+            # the CDU: the FMC's own screen, and a page key pressed on the page turns its page
+            _wait(lambda: "the CDU of fmc_" in page.inner_text("#cdu-note"), 20, "the FMC's CDU screen")
+            page.click('#cdu-keys button[data-key="LEGS"]')
+            obs["cdu_legs"] = _wait(lambda: "LEGS" in page.inner_text("#cdu-screen").split("\n")[0]
+                                    and page.inner_text("#cdu-screen"), 20, "the LEGS page")
             _wait(lambda: sim() > KILL_AT_S + 4.0, 60, "past the kill")
             obs["view_cpu"] = _view_cpu_share(int(mode.rsplit(" ", 1)[1]))
             obs["irs_c_state"] = page.get_attribute("#bus-irs_c", "data-state")
@@ -194,17 +199,20 @@ def test_pfd_altitude_and_nd_position_are_the_bus_words_within_one_second(sessio
     lat = _series(session["recording"], "fmc_l", "fmc_latitude")
     lon = _series(session["recording"], "fmc_l", "fmc_longitude")
 
-    def sent_within_1s(series, t, fmt):
-        """What the bus carried in the second before the flight's clock read ``t`` (the
-        clock may run a frame or two ahead of the last word heard)."""
-        return {fmt(v) for ts, v in series if t - 1.0 <= ts <= t + 0.1}
+    def sent_within_1s(series, t0, t1, fmt):
+        """What the bus carried from a second before the flight's clock read ``t0`` to
+        ``t1`` (the clock may run a frame or two ahead of the last word heard)."""
+        return {fmt(v) for ts, v in series if t0 - 1.0 <= ts <= t1 + 0.1}
 
     for t_flight, t_page, alt_s, lat_s, lon_s in session["samples"]:
-        # at 1x, 1 s of wall time; this test hears /clock a little later than the view may
-        assert -0.2 <= t_flight - t_page <= 1.0, (t_flight, t_page)
-        assert alt_s in sent_within_1s(alt, t_flight, lambda v: f"{v:.0f}"), (t_flight, alt_s)
-        assert lat_s in sent_within_1s(lat, t_flight, lambda v: f"{v:.5f}"), (t_flight, lat_s)
-        assert lon_s in sent_within_1s(lon, t_flight, lambda v: f"{v:.5f}"), (t_flight, lon_s)
+        # at 1x, 1 s of wall time. The page may be ahead of this test's own clock: the test
+        # hears /clock later than the view on a loaded machine; what is checked is that the
+        # page never lags the flight by more than a second
+        assert t_flight - t_page <= 1.0, (t_flight, t_page)
+        t1 = max(t_flight, t_page)
+        assert alt_s in sent_within_1s(alt, t_flight, t1, lambda v: f"{v:.0f}"), (t_flight, alt_s)
+        assert lat_s in sent_within_1s(lat, t_flight, t1, lambda v: f"{v:.5f}"), (t_flight, lat_s)
+        assert lon_s in sent_within_1s(lon, t_flight, t1, lambda v: f"{v:.5f}"), (t_flight, lon_s)
     assert len({s[3] for s in session["samples"]}) > 5    # the take-off roll: the position moved with the bus
 
 
@@ -235,3 +243,8 @@ def test_a_wrong_spec_typed_into_the_page_shows_the_clis_error(session):
     with pytest.raises(RuntimeError) as exc:
         check_fault_specs(["adc_2:bogus@30s"], load_wiring())
     assert session["wrong"] == f"error: {exc.value}"
+
+
+def test_the_cdu_is_the_fmcs_own_screen_and_its_keys_work(session):
+    lines = session["cdu_legs"].split("\n")
+    assert "LEGS" in lines[0] and len(lines) == 14

@@ -129,7 +129,7 @@ def test_pfd_and_nd_show_the_words_of_the_sources_a_captain_selects(flown):
     assert nd["lat_deg"] == round(from_si(lat.decode(slot[0])[0], "deg"), 6) and nd["position_source"] == "fmc_l"
     assert nd["active_waypoint"] is not None and len(nd["trail"]) >= 2
     assert c["eicas"]["available"] and len(c["eicas"]["engines"]) == 4 and c["eicas"]["engines"][0]["n1"] > 20
-    assert c["cdu"]["available"] is False and "no bus carries them" in c["cdu"]["reason"]
+    assert c["cdu"]["available"] is False and "No CDU screen heard" in c["cdu"]["reason"]
     json.dumps(c)
 
 
@@ -241,3 +241,29 @@ def test_the_view_command_refuses_what_it_cannot_show():
     assert r.returncode == 2 and "no such recording" in r.stderr
     r = run("fly", "--engine", "fasttime", "--view", "--duration", "1s")
     assert r.returncode == 2 and "--view needs the ROS engine" in r.stderr
+
+
+def test_the_cdu_shows_the_guiding_fmcs_screen_when_heard_and_keys_go_to_it(flown):
+    from view_node.model import BusMonitor
+    from view_node.server import handle_request
+
+    mon, _, wiring = flown
+    assert mon.cdu()["available"] is False and "No CDU screen heard" in mon.cdu()["reason"]
+    fresh = BusMonitor(wiring)
+    screen = "\n".join(["ACT RTE 1 LEGS      1/2"] + [" " * 24] * 13)
+    fresh.cdu_screen("fmc_r", screen)
+    c = fresh.cdu()
+    assert c["available"] and c["fmc"] == "fmc_r" and c["lines"][0].startswith("ACT RTE 1 LEGS")
+
+    class Keys:
+        def __init__(self):
+            self.pressed = []
+
+        def cdu_key(self, fmc, key):
+            self.pressed.append((fmc, key))
+            return {"ok": True}
+
+    k = Keys()
+    assert handle_request(k, {"cdu_key": "EXEC", "fmc": "fmc_l"}, {}) == {"type": "cdu_result", "ok": True}
+    assert k.pressed == [("fmc_l", "EXEC")]
+    assert handle_request(object(), {"cdu_key": "EXEC", "fmc": "fmc_l"}, {})["ok"] is False   # a replay

@@ -39,6 +39,7 @@ jettison runs and for settle_s after, and while any fuel flow or the probes are 
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from bisect import bisect_left
 from collections import deque
@@ -191,8 +192,17 @@ def _pairs(r: DataReader, key: str, layout: FuelLayout, kind: str = "tank") -> t
 
 
 def load_schedule(aircraft: str, layout: FuelLayout, path: Path | None = None) -> Schedule:
-    """The FCMC schedule of ``aircraft`` (``schedules/<type>.yaml``), checked against ``layout``."""
+    """The FCMC schedule of ``aircraft`` (``schedules/<type>.yaml``), checked against ``layout``.
+    A type without a schedule of its own (a type derived from another, with its fuel
+    system) gets the first schedule whose tanks, pumps and valves its layout has."""
     p = Path(path) if path is not None else SCHEDULE_DIR / f"{aircraft}.yaml"
+    if path is None and not p.exists():
+        for q in sorted(SCHEDULE_DIR.glob("*.yaml")):
+            try:
+                schedule = build_schedule(yaml.safe_load(q.read_text()), layout, file=q.name)
+            except ScheduleError:
+                continue
+            return dataclasses.replace(schedule, type=layout.type)
     if not p.exists():
         raise ScheduleError(f"no FCMC schedule for aircraft {aircraft!r} ({p.name})")
     with open(p) as fh:

@@ -367,13 +367,11 @@ class Navigator:
             self.filter.shift(dn, de)
         self._mix_sources, self._mix_pos = sources, (lat_i, lon_i)
         h = altitude_m if altitude_m is not None else 0.0
-        if not update:
-            pass              # between updates: the last estimate and the last sources
-        elif self.radio_enabled:
-            self._radio_update(inputs, t, lat_i, lon_i, h)
-        else:
+        if not self.radio_enabled:
             self.source = NAV_IRS
             self.stations = ()
+        elif update:          # between updates: the last estimate and the last sources
+            self._radio_update(inputs, t, lat_i, lon_i, h)
         lat, lon = self._corrected(lat_i, lon_i, h)
         sol.valid, sol.lat, sol.lon = True, lat, lon
         sol.source, sol.stations, sol.anp_m = self.source, self.stations, self.filter.anp_m

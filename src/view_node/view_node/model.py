@@ -26,9 +26,8 @@ RATE_WINDOW_S = 2.0
 SILENT_ALLOWANCE_S = 0.5     # units may lag the plant's clock by a few frames
 TRAIL_EVERY_S = 5.0
 TRAIL_POINTS = 720
-NO_CDU = ("The FMC's CDU pages exist in its core (fmc_node/cdu.py) but no bus carries them: the wiring "
-          "table has no CDU labels (on the aircraft an ARINC 739 CDU bus would). Keys therefore cannot work "
-          "from this page; the page shows what the bus has of the FMC instead.")
+NO_CDU = ("No CDU screen heard from this FMC (its /<fmc>/cdu/screen topic; a recording carries none), so the "
+          "keys are off; shown instead: what the FMC's own bus says.")
 
 # display sources as a captain's instruments select them (first = own side)
 PFD_PORTS = {
@@ -68,6 +67,7 @@ class BusMonitor:
         self.frame_ns = wiring.base_frame_ns
         self.shared = SharedBus(wiring)
         self.transmitters = [u.name for u in wiring.units.values() if u.transmits_a429]
+        self.cdu_screens: dict[str, list[str]] = {}       # FMC -> its CDU's 14 lines (live only)
         for name in self.transmitters:
             self.shared.bus(name)
         self.inputs = {u.name: InputSide(u, wiring, self.shared) for u in wiring.units.values() if u.connections}
@@ -366,8 +366,17 @@ class BusMonitor:
                 "messages": [{"text": t, "level": lv} for t, lv in lines] if lines is not None else None,
                 "status": d.state()}
 
+    def cdu_screen(self, fmc: str, text: str) -> None:
+        """The screen an FMC published for its CDU (``/<fmc>/cdu/screen``: 14 lines of 24)."""
+        self.cdu_screens[fmc] = text.split("\n")
+
     def cdu(self) -> dict:
+        """The CDU of the FMC that guides (the source the FCCs' guidance port selected): its
+        own screen when heard, with working keys; else what the FMC's bus says."""
         status, src = self._read("guidance", "fmc_status")
+        fmc = src if src in self.cdu_screens else next(iter(sorted(self.cdu_screens)), src)
+        if fmc in self.cdu_screens:
+            return {"available": True, "reason": "", "fmc": fmc, "lines": self.cdu_screens[fmc]}
         return {"available": False, "reason": NO_CDU, "fmc": src,
                 "lines": self._fmc_lines(status)}
 

@@ -46,6 +46,14 @@ class LiveSource:
         self._subs.append(self.node.create_subscription(Clock, CLOCK_TOPIC, self._on_clock, CLOCK_QOS))
         self._subs.append(self.node.create_subscription(String, FAULT_TOPIC, self._on_fault, 100))
         self._req_pub = self.node.create_publisher(String, FAULT_REQUEST_TOPIC, 10)
+        # the CDUs: the FMC node's screen and key topics (fmc_node.node.cdu_topics)
+        from avionics_ros.messages import LATCHED_QOS
+
+        self._cdu_pubs = {}
+        for fmc in sorted(u.name for u in wiring.units.values() if u.equipment.name == "fmc"):
+            self._subs.append(self.node.create_subscription(
+                String, f"/{fmc}/cdu/screen", lambda msg, fmc=fmc: self._on_cdu(fmc, msg), LATCHED_QOS))
+            self._cdu_pubs[fmc] = self.node.create_publisher(String, f"/{fmc}/cdu/keys", 50)
         self._executor = rclpy.executors.SingleThreadedExecutor()
         self._executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, name="view-ros", daemon=True)
@@ -79,6 +87,10 @@ class LiveSource:
         with self.lock:
             self.monitor.clock(msg.clock.sec * 1_000_000_000 + msg.clock.nanosec)
 
+    def _on_cdu(self, fmc: str, msg) -> None:
+        with self.lock:
+            self.monitor.cdu_screen(fmc, msg.data)
+
     def _on_fault(self, msg) -> None:
         try:
             event = json.loads(msg.data)
@@ -101,6 +113,16 @@ class LiveSource:
         self._req_pub.publish(self._String(data=spec))
         self.requests.append({"spec": spec, "t_s": self.monitor.now_ns / 1e9})
         return {"ok": True, "spec": spec, "message": message + " (sent on /avionics/fault_request)"}
+
+    def cdu_key(self, fmc: str, key: str) -> dict:
+        """A CDU key pressed on the page, sent to that FMC (applied at its next step)."""
+        pub = self._cdu_pubs.get(fmc)
+        if pub is None:
+            return {"ok": False, "message": f"no CDU for {fmc!r} (FMCs: {', '.join(self._cdu_pubs)})"}
+        if not key or len(key) > 12:
+            return {"ok": False, "message": f"bad CDU key {key!r}"}
+        pub.publish(self._String(data=key))
+        return {"ok": True, "fmc": fmc, "key": key}
 
     def close(self) -> None:
         import rclpy

@@ -47,6 +47,10 @@ def handle_request(source, req: dict, state: dict) -> dict | None:
         return None
     if "fault" in req:
         return {"type": "fault_result", **source.inject(str(req["fault"]))}
+    if "cdu_key" in req:
+        if not hasattr(source, "cdu_key"):
+            return {"type": "cdu_result", "ok": False, "message": "a replay has no CDU to press"}
+        return {"type": "cdu_result", **source.cdu_key(str(req.get("fmc", "")), str(req["cdu_key"]))}
     if "seek" in req and hasattr(source, "seek"):
         source.seek(float(req["seek"]))
         return None

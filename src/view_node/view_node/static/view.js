@@ -211,15 +211,31 @@ function paintEicas(e) {
   $("eicas").innerHTML = html;
 }
 
+const CDU_KEYS = ["L1", "L2", "L3", "L4", "L5", "L6", "R1", "R2", "R3", "R4", "R5", "R6",
+  "INIT REF", "RTE", "LEGS", "PROG", "POS", "PREV PAGE", "NEXT PAGE", "EXEC", "CLR", "DEL"];
+let cduFmc = null;
 function paintCdu(c) {
   $("cdu-screen").textContent = c.lines.join("\n");
-  $("cdu-note").textContent = c.reason;
+  $("cdu-note").textContent = c.available ? `the CDU of ${c.fmc}` : c.reason;
+  cduFmc = c.available ? c.fmc : null;
   if (!$("cdu-keys").childElementCount) {
-    for (const k of ["INIT REF", "RTE", "LEGS", "PROG", "EXEC"]) {
-      const b = document.createElement("button"); b.textContent = k; b.disabled = true;
-      b.title = "no CDU bus: see the note"; $("cdu-keys").appendChild(b);
+    for (const k of CDU_KEYS) {
+      const b = document.createElement("button"); b.textContent = k; b.dataset.key = k;
+      b.addEventListener("click", () => { if (cduFmc) send({ cdu_key: k, fmc: cduFmc }); });
+      $("cdu-keys").appendChild(b);
     }
+    const t = document.createElement("input"); t.id = "cdu-type"; t.placeholder = "type: A-Z 0-9 . / - +"; t.size = 14;
+    t.addEventListener("keydown", (ev) => {
+      if (!cduFmc) return;
+      const ch = ev.key === " " ? "SP" : ev.key.toUpperCase();
+      if (/^[A-Z0-9./+-]$/.test(ch) || ch === "SP") send({ cdu_key: ch, fmc: cduFmc });
+      else if (ev.key === "Backspace") send({ cdu_key: "CLR", fmc: cduFmc });
+      else if (ev.key === "Enter") return;
+      ev.preventDefault();
+    });
+    $("cdu-keys").appendChild(t);
   }
+  for (const b of $("cdu-keys").children) b.disabled = !c.available;
 }
 
 // ---------------------------------------------------------------- updates
