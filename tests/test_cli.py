@@ -1,7 +1,6 @@
 """The ./avionics command line: help, bad input, the graph."""
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
