@@ -139,6 +139,38 @@ def bench_recording_decode(quick: bool = False) -> list[dict]:
     ]
 
 
+def bench_replay(quick: bool = False) -> list[dict]:
+    """``./avionics replay --rate max`` of the repository's sample recording onto a ROS
+    domain of its own: messages published per second of wall time."""
+    import io
+    from pathlib import Path
+
+    from flight_recordings.replay import replay
+
+    root = Path(os.environ.get("AVIONICS_ROOT", "."))
+    sample = root / "bag_recordings" / "sample_takeoff_60s.mcap"
+
+    class _NoKeys:
+        active = False
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            return False
+
+        def __call__(self):
+            return None
+
+    t0 = time.perf_counter()
+    r = replay(sample, rate=None, delay_s=0.0, end_s=20.0 if quick else None, out=io.StringIO(), keys=_NoKeys())
+    wall = time.perf_counter() - t0
+    return [{"name": "replay_max_rate_messages_per_s", "value": round(r["messages"] / wall), "unit": "messages/s",
+             "higher_is_better": True},
+            {"name": "replay_max_rate_speedup", "value": round((20.0 if quick else 60.0) / wall, 1),
+             "unit": "x real time", "higher_is_better": True}]
+
+
 # module, function: benchmarks that other packages provide
 PROVIDED = [
     ("fdr_node.bench", "bench_bag_writer"),
@@ -169,7 +201,7 @@ def run_bench(output: str, quick: bool = False) -> int:
     results: list[dict] = []
     notes: list[str] = []
     benches = [("avionics_bus", bench_a429), ("avionics_ros", bench_bus_latency),
-               ("flight_recordings", bench_recording_decode)]
+               ("flight_recordings", bench_recording_decode), ("flight_recordings", bench_replay)]
     for module, fn in PROVIDED:
         try:
             benches.append((module, getattr(importlib.import_module(module), fn)))
