@@ -299,7 +299,7 @@ class BusMonitor:
         _, air_src = self._read("air_data", "computed_airspeed")
         return {
             "pitch_deg": self._v("inertial", "pitch_angle", "deg"), "roll_deg": self._v("inertial", "roll_angle", "deg"),
-            "heading_deg": self._v("inertial", "magnetic_heading", "deg", 1),
+            "heading_deg": self._bearing("inertial", "magnetic_heading"),
             "cas_kt": self._v("air_data", "computed_airspeed", "kt", 1), "mach": self._v("air_data", "mach", "mach", 3),
             "vmo_kt": self._v("air_data", "max_allowable_airspeed", "kt", 1),
             "altitude_ft": self._v("air_data", "baro_corrected_altitude", "ft", 0),
@@ -316,6 +316,11 @@ class BusMonitor:
             "sources": {"attitude": att_src, "air_data": air_src, "fma": fma_src},
         }
 
+    def _bearing(self, port: str, name: str, digits: int = 1):
+        """A direction in degrees 0-360 (the bus carries them as +-180)."""
+        v = self._v(port, name, "deg", digits)
+        return None if v is None else round(v % 360.0, digits)
+
     def nd(self) -> dict:
         lat, src = self._read("guidance", "fmc_latitude")
         lon, _ = self._read("guidance", "fmc_longitude")
@@ -324,7 +329,7 @@ class BusMonitor:
             lon, _ = self._read("inertial", "present_position_longitude")
         lat = None if lat is None else round(from_si(lat, "deg"), 6)
         lon = None if lon is None else round(from_si(lon, "deg"), 6)
-        dtk = self._v("guidance", "desired_track", "deg", 1)
+        dtk = self._bearing("guidance", "desired_track")
         dtg = self._v("guidance", "distance_to_go", "nm", 1)
         wpt = None
         if lat is not None and lon is not None and dtk is not None and dtg is not None:
@@ -335,17 +340,17 @@ class BusMonitor:
         dme_freq, _ = self._read("dme", "dme_frequency")
         vor_freq, _ = self._read("vor", "vor_frequency")
         return {"lat_deg": lat, "lon_deg": lon, "position_source": src,
-                "heading_deg": self._v("inertial", "true_heading", "deg", 1),
-                "track_deg": self._v("inertial", "track_angle_true", "deg", 1),
+                "heading_deg": self._bearing("inertial", "true_heading"),
+                "track_deg": self._bearing("inertial", "track_angle_true"),
                 "ground_speed_kt": self._v("inertial", "ground_speed", "kt", 0),
-                "wind_dir_deg": self._v("inertial", "wind_direction_true", "deg", 0),
+                "wind_dir_deg": self._bearing("inertial", "wind_direction_true", 0),
                 "wind_speed_kt": self._v("inertial", "wind_speed", "kt", 0),
                 "desired_track_deg": dtk, "distance_to_go_nm": dtg,
                 "cross_track_nm": self._v("guidance", "cross_track_distance", "nm", 2),
                 "anp_nm": self._v("guidance", "actual_navigation_performance", "nm", 2),
                 "active_waypoint": wpt,
                 "dme_nm": self._v("dme", "dme_distance", "nm", 1), "dme_frequency": dme_freq,
-                "vor_bearing_deg": self._v("vor", "vor_omnibearing", "deg", 1), "vor_frequency": vor_freq,
+                "vor_bearing_deg": self._bearing("vor", "vor_omnibearing"), "vor_frequency": vor_freq,
                 "trail": [[la, lo] for _, la, lo in self.trail]}
 
     def eicas(self) -> dict:
@@ -374,7 +379,7 @@ class BusMonitor:
     def _fmc_lines(self, status) -> list[str]:
         """What the FMC's bus does say, as a page (not the CDU's own screen)."""
         def show(name, unit, fmt):
-            v = self._v("guidance", name, unit, 3)
+            v = self._bearing("guidance", name, 3) if unit == "deg" else self._v("guidance", name, unit, 3)
             return "-----" if v is None else fmt.format(v)
         phase = PHASES[status["phase"]] if status and status.get("phase", 99) < len(PHASES) else "-----"
         return ["  FMC BUS (NOT THE CDU)  ",

@@ -168,7 +168,7 @@ function drawNd(n) {
   if (n.lat_deg === null) { g.fillStyle = "#f44"; g.fillText("MAP (no position)", ax - 50, ay - 80); return; }
   const toXY = (lat, lon) => {
     const dn = (lat - n.lat_deg) * 60, de = (lon - n.lon_deg) * 60 * Math.cos(n.lat_deg * Math.PI / 180);
-    const a = -up * Math.PI / 180, x = de * Math.cos(a) - dn * Math.sin(a), y = de * Math.sin(a) + dn * Math.cos(a);
+    const a = up * Math.PI / 180, x = de * Math.cos(a) - dn * Math.sin(a), y = de * Math.sin(a) + dn * Math.cos(a);  // track up
     return [ax + x * pxPerNm, ay - y * pxPerNm];
   };
   // the flown track (the FMC's positions) and the active leg to the FMC's waypoint
