@@ -241,3 +241,24 @@ def test_the_view_command_refuses_what_it_cannot_show():
     assert r.returncode == 2 and "no such recording" in r.stderr
     r = run("fly", "--engine", "fasttime", "--view", "--duration", "1s")
     assert r.returncode == 2 and "--view needs the ROS engine" in r.stderr
+
+
+def test_replay_shows_a_recorded_fault_from_its_time_on(tmp_path):
+    from view_node.replay import ReplaySource
+
+    rec = tmp_path / "fault.mcap"
+    r = subprocess.run([str(ROOT / "avionics"), "fly", "--quiet", "--engine", "fasttime", "--duration", "8s",
+                        "--fault", "adc_2:bad_ssm@4s", "--record", str(rec)], capture_output=True, text=True,
+                       timeout=600, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    src = ReplaySource(str(rec), load_wiring(), speed=0)
+    src.seek(3.9)
+    assert src.monitor.bus_health("adc_2")["state"] == "ok" and not src.monitor.faults.get("adc_2")
+    src.play(10.0)
+    src.tick()
+    src._last_wall -= 0.05       # 0.5 s later: the fault has begun
+    src.tick()
+    assert src.monitor.bus_health("adc_2")["faults"] == ["adc_2:bad_ssm@4s"]
+    assert src.monitor.bus_health("adc_2")["state"] == "failed"
+    src.seek(6.0)                 # a seek past it: the same
+    assert src.monitor.bus_health("adc_2")["faults"] == ["adc_2:bad_ssm@4s"]

@@ -72,10 +72,10 @@ class ReplaySource:
         self.monitor = BusMonitor(self.wiring)
         self.monitor.trail = [p for p in self.trail if p[0] <= t_s][-TRAIL_POINTS:]
         self.monitor._next_trail_ns = int(1e18)          # the trail is the recording's, not re-sampled
-        for e in self.fault_events:
-            if e.get("time_s", 0.0) <= t_s:
-                self.monitor.fault_event(e)
         self.t_s = max(self.start_s, t_s - WARM_S)
+        for e in self.fault_events:
+            if e.get("time_s", 0.0) <= self.t_s:
+                self.monitor.fault_event(e)
         self._it = self.rec.iter_messages(list(self.bus_ids), start_ns=self.origin_ns + int(self.t_s * 1e9))
         self._pending = None
         self._feed_to(t_s)
@@ -99,6 +99,9 @@ class ReplaySource:
             self._pending = None
             m = self._from_cdr(data, False)
             self.monitor.deliver(Message(self.bus_ids[cid], m.frame, m.payload))
+        for e in self.fault_events:          # the fault events as their time comes
+            if self.t_s < e.get("time_s", 0.0) <= t_s:
+                self.monitor.fault_event(e)
         self.monitor.clock(int(t_s * 1e9))
         self.t_s = t_s
 
