@@ -104,8 +104,10 @@ def session(tmp_path_factory):
                 # one instant: the flight's clock (this test's) and what the page shows
                 t_flight = clock.t_s
                 shown = page.evaluate("[document.body.dataset.simTime, $('pfd-alt').textContent, "
-                                      "$('nd-lat').textContent, $('nd-lon').textContent]")
+                                      "$('nd-lat').textContent, $('nd-lon').textContent, $('lag').dataset.seconds]")
                 obs["samples"].append((t_flight, float(shown[0]), shown[1], shown[2], shown[3]))
+                if shown[4]:
+                    obs.setdefault("page_lag_s", []).append(float(shown[4]))
                 time.sleep(0.7)
             page.click("#box-adc_2")
             page.fill("#fault-spec", "adc_2:bogus@30s")
@@ -184,6 +186,9 @@ def _series(rec, bus, label_name):
 
 
 def test_the_page_runs_without_errors_and_the_flight_completes(session):
+    lags = sorted(session.get("page_lag_s", []))
+    if lags:   # a figure for the report (wall time from a frame reaching the bridge to the page), not asserted
+        print(f"page lag over {len(lags)} samples: median {lags[len(lags) // 2]:.3f} s, max {lags[-1]:.3f} s")
     assert session["errors"] == []
     assert session["returncode"] == 0
     assert len(session["samples"]) >= 15
@@ -194,17 +199,19 @@ def test_pfd_altitude_and_nd_position_are_the_bus_words_within_one_second(sessio
     lat = _series(session["recording"], "fmc_l", "fmc_latitude")
     lon = _series(session["recording"], "fmc_l", "fmc_longitude")
 
-    def sent_within_1s(series, t, fmt):
-        """What the bus carried in the second before the flight's clock read ``t`` (the
-        clock may run a frame or two ahead of the last word heard)."""
-        return {fmt(v) for ts, v in series if t - 1.0 <= ts <= t + 0.1}
+    def sent_within_1s(series, t, shown, digits):
+        """Whether the page's ``shown`` text is, to its digits, a value the bus carried in
+        the second before the flight's clock read ``t`` (the clock may run a frame or two
+        ahead of the last word heard)."""
+        half = 0.5 * 10.0 ** -digits + 1e-9
+        return any(abs(float(shown) - v) <= half for ts, v in series if t - 1.0 <= ts <= t + 0.1)
 
     for t_flight, t_page, alt_s, lat_s, lon_s in session["samples"]:
         # at 1x, 1 s of wall time; this test hears /clock a little later than the view may
         assert -0.2 <= t_flight - t_page <= 1.0, (t_flight, t_page)
-        assert alt_s in sent_within_1s(alt, t_flight, lambda v: f"{v:.0f}"), (t_flight, alt_s)
-        assert lat_s in sent_within_1s(lat, t_flight, lambda v: f"{v:.5f}"), (t_flight, lat_s)
-        assert lon_s in sent_within_1s(lon, t_flight, lambda v: f"{v:.5f}"), (t_flight, lon_s)
+        assert sent_within_1s(alt, t_flight, alt_s, 0), (t_flight, alt_s)
+        assert sent_within_1s(lat, t_flight, lat_s, 5), (t_flight, lat_s)
+        assert sent_within_1s(lon, t_flight, lon_s, 5), (t_flight, lon_s)
     assert len({s[3] for s in session["samples"]}) > 5    # the take-off roll: the position moved with the bus
 
 
