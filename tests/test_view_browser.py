@@ -203,7 +203,7 @@ def test_pfd_altitude_and_nd_position_are_the_bus_words_within_one_second(sessio
         """Whether the page's ``shown`` text is, to its digits, a value the bus carried in
         the second before the flight's clock read ``t`` (the clock may run a frame or two
         ahead of the last word heard)."""
-        half = 0.5 * 10.0 ** -digits + 1e-9
+        half = 0.5 * 10.0 ** -digits + 0.5e-6      # the page's rounding after the bridge's (6 decimals)
         return any(abs(float(shown) - v) <= half for ts, v in series if t - 1.0 <= ts <= t + 0.1)
 
     for t_flight, t_page, alt_s, lat_s, lon_s in session["samples"]:

@@ -1,5 +1,5 @@
 """The live bridge: a node on the flight's graph that listens to every bus (as a bus
-analyser does: best-effort subscriptions, so a slow page never holds a unit back), to
+analyser does), to
 ``/clock`` and to the fault events, and serves the page (:mod:`view_node.server`).
 
 A fault typed into the page is checked with the command line's own checks, then sent on
@@ -22,11 +22,10 @@ from .model import BusMonitor
 class LiveSource:
     def __init__(self, wiring, checker=None, domain: int | None = None):
         import rclpy
-        from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
         from rosgraph_msgs.msg import Clock
         from std_msgs.msg import String, UInt32MultiArray
 
-        from avionics_ros.messages import CLOCK_QOS, CLOCK_TOPIC, FAULT_REQUEST_TOPIC, FAULT_TOPIC, from_cdr
+        from avionics_ros.messages import BUS_QOS, CLOCK_QOS, CLOCK_TOPIC, FAULT_REQUEST_TOPIC, FAULT_TOPIC, from_cdr
 
         self.wiring = wiring
         self.checker = checker
@@ -40,9 +39,10 @@ class LiveSource:
         if not rclpy.ok():
             rclpy.init(args=[])
         self.node = rclpy.create_node("avionics_view")
-        qos = QoSProfile(depth=64, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.BEST_EFFORT)
-        self._subs = [self.node.create_subscription(UInt32MultiArray, f"/a429/{name}", self._on_bus, qos, raw=True)
-                      for name in self.monitor.transmitters]
+        # the QoS every unit and `bus echo` read the buses with; best effort lost whole seconds
+        # of the IRSs' 50 Hz frames on the loaded machine
+        self._subs = [self.node.create_subscription(UInt32MultiArray, f"/a429/{name}", self._on_bus, BUS_QOS,
+                                                    raw=True) for name in self.monitor.transmitters]
         self._subs.append(self.node.create_subscription(Clock, CLOCK_TOPIC, self._on_clock, CLOCK_QOS))
         self._subs.append(self.node.create_subscription(String, FAULT_TOPIC, self._on_fault, 100))
         self._req_pub = self.node.create_publisher(String, FAULT_REQUEST_TOPIC, 10)
